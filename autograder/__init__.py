@@ -1,0 +1,1 @@
+"""dyncourse's autograder: exercise registry, checks, sealed execution and the nbgrader pipeline."""

@@ -1,0 +1,76 @@
+"""Exercises of 00-simulation: the pendulum's right-hand side, its string tension and its period."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from course.pendulum import PENDULUM
+
+from ..forms import Real
+from .builders import function_exercise, rhs_exercise
+
+A = "00-simulation"
+GUIDE = {"g": 9.81, "l": 1.0}
+
+
+def _tension_args(rng):
+    z, p = PENDULUM.sample(rng)
+    return (z, {k: p[k] for k in ("m", "g", "l")})
+
+
+def _period_args(rng):
+    p = PENDULUM.sample_params(rng)
+    return (float(rng.uniform(0.05, 2.9)) * (1 if rng.random() < 0.8 else -1), {"g": p["g"], "l": p["l"]})
+
+
+EXERCISES = [
+    rhs_exercise(
+        function="pendulum_rhs",
+        assignment=A,
+        reference="course.pendulum:pendulum_rhs",
+        model=PENDULUM,
+        param_keys=("g", "l"),
+        points=3,
+        description="derivative of [theta, thetadot] for the simple pendulum",
+        edge=[
+            (0.0, [0.0, 0.0], GUIDE, "hanging at rest"),
+            (0.0, [math.pi / 2, 0.0], GUIDE, "released from the horizontal (the guide's start)"),
+            (1.0, [math.pi, 0.0], GUIDE, "balanced upside down"),
+            (0.0, [-2.5, 4.0], {"g": 1.62, "l": 0.5}, "on the Moon"),
+        ],
+        t_end=3.0,
+    ),
+    function_exercise(
+        function="pendulum_tension",
+        assignment=A,
+        signature="pendulum_tension(z, p)",
+        reference="course.pendulum:pendulum_tension",
+        form=Real(rtol=1e-6, atol=1e-9),
+        points=2,
+        description="tension in the string at state z",
+        sample=_tension_args,
+        edge=[
+            ((np.array([0.0, 0.0]), {"m": 0.3, "g": 9.81, "l": 1.0}), "hanging at rest: T = m g"),
+            ((np.array([math.pi / 2, 0.0]), {"m": 0.3, "g": 9.81, "l": 1.0}), "horizontal, at rest: T = 0"),
+            ((np.array([math.pi, 1.0]), {"m": 1.0, "g": 9.81, "l": 2.0}), "over the top: string slack"),
+        ],
+    ),
+    function_exercise(
+        function="pendulum_period",
+        assignment=A,
+        signature="pendulum_period(theta0, p)",
+        reference="course.pendulum:pendulum_period",
+        form=Real(rtol=1e-5, atol=1e-8),
+        points=3,
+        description="period of a release from rest at theta0, found by simulation with an event",
+        sample=_period_args,
+        n_sampled=6,
+        edge=[
+            ((math.pi / 2, GUIDE), "the guide's release from the horizontal"),
+            ((0.01, GUIDE), "small swing: close to 2 pi sqrt(l/g)"),
+            ((math.radians(170), GUIDE), "170 degrees: far from the small-angle period"),
+        ],
+    ),
+]

@@ -1,0 +1,437 @@
+"""Output forms: how a graded function's answer is read, sanitised and compared.
+
+Student outputs reach the grader as *value trees* (see :func:`autograder.sandbox_child.encode`):
+plain numbers, strings and nested lists, with foreign objects reduced to their type name.  A form
+turns a value tree into a plain float64 array (or a string, or a tuple of those) of exactly the
+expected shape, or raises :class:`FormError` with a message that says what was expected.  It then
+compares with the reference, allowing for equivalences that are not errors: poles in any order,
+phases that differ by a full turn, equal transfer functions written with other coefficients, case
+and spacing in words, eigenvectors of either sign.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+__all__ = [
+    "Axes",
+    "Bool",
+    "ComplexSet",
+    "Form",
+    "FormError",
+    "Matrix",
+    "Mismatch",
+    "Real",
+    "Text",
+    "TransferFunction",
+    "Trajectory",
+    "Tuple",
+    "Vector",
+    "describe_tree",
+]
+
+
+class FormError(ValueError):
+    """The answer does not have the expected form (type, shape, finiteness)."""
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    """Where an answer differs from the reference."""
+
+    where: str
+    expected: str
+    got: str
+
+    def __str__(self) -> str:
+        return f"{self.where}: expected {self.expected}, got {self.got}"
+
+
+def describe_tree(tree) -> str:
+    """A short, student-readable description of a value tree."""
+    if isinstance(tree, list):
+        return f"a sequence of {len(tree)} items"
+    if isinstance(tree, dict):
+        if "x" in tree:
+            return f"an object of type {tree['x']}"
+        if "f" in tree:
+            return f"the number {tree['f']!r}"
+        if "s" in tree:
+            return f"the text {tree['s'][:40]!r}"
+        if "b" in tree:
+            return f"the boolean {tree['b']}"
+        if "c" in tree:
+            return "a complex number"
+        if "none" in tree:
+            return "None"
+        if "a" in tree:
+            return f"an array of shape {tuple(tree.get('shape', ()))}"
+        if "tf" in tree:
+            return "a TransferFunction"
+    return "something unreadable"
+
+
+def _fmt(x) -> str:
+    if isinstance(x, complex | np.complexfloating):
+        return f"{x.real:.6g}{x.imag:+.6g}j"
+    return f"{float(x):.6g}"
+
+
+def _real_array(tree, what: str) -> np.ndarray:
+    """Read a value tree of real numbers (list nest or array) into a float64 array."""
+    if isinstance(tree, dict) and "a" in tree:
+        if tree.get("dtype") != "f":
+            raise FormError(f"{what}: expected real numbers, got a complex array")
+        try:
+            arr = np.array(tree["a"], dtype=np.float64)
+        except (TypeError, ValueError):
+            raise FormError(f"{what}: the array could not be read as numbers") from None
+        if list(arr.shape) != list(tree.get("shape", arr.shape)):
+            raise FormError(f"{what}: ragged array")
+        return arr
+    if isinstance(tree, dict) and "f" in tree:
+        value = tree["f"]
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            raise FormError(f"{what}: unreadable number")
+        return np.array(float(value))
+    if isinstance(tree, list):
+        items = [_real_array(t, what) for t in tree]
+        shapes = {a.shape for a in items}
+        if len(shapes) > 1:
+            raise FormError(f"{what}: ragged nested sequence")
+        return np.array(items, dtype=np.float64) if items else np.zeros(0)
+    raise FormError(f"{what}: expected numbers, got {describe_tree(tree)}")
+
+
+def _complex_array(tree, what: str) -> np.ndarray:
+    if isinstance(tree, dict) and "a" in tree:
+        if tree.get("dtype") == "c":
+            pairs = np.array(tree["a"], dtype=np.float64).reshape(-1, 2)
+            return (pairs[:, 0] + 1j * pairs[:, 1]).reshape(tree.get("shape", (-1,)))
+        return _real_array(tree, what).astype(complex)
+    if isinstance(tree, dict) and "c" in tree:
+        re, im = tree["c"]
+        return np.array(complex(float(re), float(im)))
+    if isinstance(tree, dict) and "f" in tree:
+        return _real_array(tree, what).astype(complex)
+    if isinstance(tree, list):
+        items = [_complex_array(t, what) for t in tree]
+        if any(a.ndim for a in items):
+            raise FormError(f"{what}: expected a flat sequence of numbers")
+        return np.array(items, dtype=complex) if items else np.zeros(0, dtype=complex)
+    raise FormError(f"{what}: expected numbers, got {describe_tree(tree)}")
+
+
+def _require_finite(arr: np.ndarray, what: str, names=None) -> None:
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        idx = np.argwhere(bad)[0]
+        label = what
+        if names and arr.ndim == 1:
+            label = f"{what} component {idx[0]} ({names[idx[0]]})"
+        elif arr.ndim:
+            label = f"{what} entry {tuple(int(i) for i in idx)}"
+        raise FormError(f"{label} is {arr[tuple(idx)]}, not a finite number")
+
+
+class Form:
+    """Base class: ``read`` a value tree, ``compare`` it with the reference's."""
+
+    def read(self, tree, what: str = "the result"):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def compare(self, got, expected) -> Mismatch | None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def describe(self) -> str:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Real(Form):
+    """A real number (int, float or numpy scalar; a one-element array is not accepted)."""
+
+    rtol: float = 1e-6
+    atol: float = 1e-9
+
+    def describe(self) -> str:
+        return "a real number"
+
+    def read(self, tree, what="the result"):
+        if not (isinstance(tree, dict) and "f" in tree):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        arr = _real_array(tree, what)
+        _require_finite(arr, what)
+        return float(arr)
+
+    def compare(self, got, expected):
+        if abs(got - expected) <= self.atol + self.rtol * abs(expected):
+            return None
+        return Mismatch("value", _fmt(expected), _fmt(got))
+
+
+@dataclass(frozen=True)
+class Vector(Form):
+    """A sequence (list, tuple or 1-D array) of ``length`` real numbers.
+
+    ``length=None`` takes the reference's length; ``names`` label components in feedback.
+    """
+
+    length: int | None = None
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    names: tuple[str, ...] | None = None
+
+    def describe(self) -> str:
+        n = f"{self.length} " if self.length else ""
+        names = f" [{', '.join(self.names)}]" if self.names else ""
+        return f"a sequence of {n}real numbers{names}"
+
+    def read(self, tree, what="the result", length=None):
+        if not (isinstance(tree, list) or isinstance(tree, dict) and "a" in tree):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        arr = _real_array(tree, what)
+        n = length or self.length
+        if arr.ndim != 1 or (n is not None and arr.shape[0] != n):
+            raise FormError(f"{what}: expected {self.describe()}, got shape {arr.shape}")
+        _require_finite(arr, what, self.names)
+        return arr
+
+    def compare(self, got, expected):
+        expected = np.asarray(expected, dtype=float)
+        if got.shape != expected.shape:
+            return Mismatch("length", str(expected.shape[0]), str(got.shape[0]))
+        err = np.abs(got - expected) - (self.atol + self.rtol * np.abs(expected))
+        if np.all(err <= 0):
+            return None
+        i = int(np.argmax(err))
+        label = f"component {i}" + (f" ({self.names[i]})" if self.names and i < len(self.names) else "")
+        return Mismatch(label, _fmt(expected[i]), _fmt(got[i]))
+
+
+@dataclass(frozen=True)
+class Matrix(Form):
+    """A real array of an exact shape, e.g. a 3x3 rotation matrix (nested lists accepted)."""
+
+    shape: tuple[int, ...] = (3, 3)
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    scale_by_max: bool = False
+
+    def describe(self) -> str:
+        return f"a {'x'.join(map(str, self.shape))} array of real numbers"
+
+    def read(self, tree, what="the result"):
+        if not (isinstance(tree, list) or isinstance(tree, dict) and "a" in tree):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        arr = _real_array(tree, what)
+        if arr.shape != tuple(self.shape):
+            raise FormError(f"{what}: expected {self.describe()}, got shape {arr.shape}")
+        _require_finite(arr, what)
+        return arr
+
+    def compare(self, got, expected):
+        expected = np.asarray(expected, dtype=float)
+        scale = np.max(np.abs(expected), axis=0, keepdims=True) if self.scale_by_max else np.abs(expected)
+        err = np.abs(got - expected) - (self.atol + self.rtol * scale)
+        if np.all(err <= 0):
+            return None
+        idx = np.unravel_index(int(np.argmax(err)), err.shape)
+        return Mismatch(f"entry {tuple(int(i) for i in idx)}", _fmt(expected[idx]), _fmt(got[idx]))
+
+
+@dataclass(frozen=True)
+class Trajectory(Form):
+    """A simulated trajectory, shape (N, n); errors are scaled by each state's largest magnitude."""
+
+    rtol: float = 1e-4
+    atol: float = 1e-6
+    names: tuple[str, ...] | None = None
+
+    def describe(self) -> str:
+        return "a trajectory"
+
+    def read(self, tree, what="the trajectory"):
+        arr = _real_array(tree, what)
+        if arr.ndim != 2:
+            raise FormError(f"{what}: expected a 2-D array of states, got shape {arr.shape}")
+        _require_finite(arr, what)
+        return arr
+
+    def compare(self, got, expected):
+        expected = np.asarray(expected, dtype=float)
+        if got.shape != expected.shape:
+            return Mismatch("shape", str(expected.shape), str(got.shape))
+        scale = np.max(np.abs(expected), axis=0)
+        err = np.abs(got - expected) - (self.atol + self.rtol * scale)
+        if np.all(err <= 0):
+            return None
+        k, j = np.unravel_index(int(np.argmax(err)), err.shape)
+        name = self.names[j] if self.names and j < len(self.names) else f"state {j}"
+        return Mismatch(f"{name} at output step {k}", _fmt(expected[k, j]), _fmt(got[k, j]))
+
+
+@dataclass(frozen=True)
+class Text(Form):
+    """A word from a fixed vocabulary; case and repeated spaces do not matter."""
+
+    choices: tuple[str, ...] = ()
+
+    def describe(self) -> str:
+        return "one of " + ", ".join(repr(c) for c in self.choices)
+
+    @staticmethod
+    def _norm(s: str) -> str:
+        return " ".join(s.replace("-", " ").replace("_", " ").lower().split())
+
+    def read(self, tree, what="the result"):
+        if not (isinstance(tree, dict) and "s" in tree and isinstance(tree["s"], str)):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        word = self._norm(tree["s"])
+        if self.choices and word not in {self._norm(c) for c in self.choices}:
+            raise FormError(f"{what}: expected {self.describe()}, got {tree['s'][:40]!r}")
+        return word
+
+    def compare(self, got, expected):
+        expected = self._norm(expected)
+        return None if got == expected else Mismatch("answer", repr(expected), repr(got))
+
+
+@dataclass(frozen=True)
+class Bool(Form):
+    """A truth value (True/False, or the numbers 1/0 as MATLAB writes them)."""
+
+    def describe(self) -> str:
+        return "True or False"
+
+    def read(self, tree, what="the result"):
+        if isinstance(tree, dict) and "b" in tree:
+            return bool(tree["b"])
+        if isinstance(tree, dict) and "f" in tree and tree["f"] in (0.0, 1.0):
+            return bool(tree["f"])
+        raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+
+    def compare(self, got, expected):
+        return None if got == bool(expected) else Mismatch("value", str(bool(expected)), str(got))
+
+
+@dataclass(frozen=True)
+class ComplexSet(Form):
+    """A collection of complex numbers compared as a multiset (order does not matter)."""
+
+    rtol: float = 1e-6
+    atol: float = 1e-8
+
+    def describe(self) -> str:
+        return "a sequence of complex numbers"
+
+    def read(self, tree, what="the result"):
+        if not (isinstance(tree, list) or isinstance(tree, dict) and "a" in tree):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        arr = _complex_array(tree, what).ravel()
+        if not np.all(np.isfinite(arr)):
+            raise FormError(f"{what}: contains a value that is not finite")
+        return arr
+
+    def compare(self, got, expected):
+        expected = np.asarray(expected, dtype=complex).ravel()
+        if got.size != expected.size:
+            return Mismatch("count", f"{expected.size} values", f"{got.size} values")
+        if got.size == 0:
+            return None
+        cost = np.abs(got[:, None] - expected[None, :])
+        rows, cols = linear_sum_assignment(cost)
+        for r, c in zip(rows, cols, strict=True):
+            if cost[r, c] > self.atol + self.rtol * abs(expected[c]):
+                return Mismatch("value", _fmt(expected[c]), _fmt(got[r]))
+        return None
+
+
+@dataclass(frozen=True)
+class TransferFunction(Form):
+    """A SISO ``control.TransferFunction``; equal functions with other coefficients are equal."""
+
+    rtol: float = 1e-6
+    probes: tuple[complex, ...] = (0.3j, 1.0 + 0.5j, -0.7 + 2.0j, 3.0j, 0.1 + 10.0j)
+
+    def describe(self) -> str:
+        return "a control.TransferFunction"
+
+    def read(self, tree, what="the result"):
+        if not (isinstance(tree, dict) and "tf" in tree):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        num = _real_array(tree["tf"].get("num", []), what).ravel()
+        den = _real_array(tree["tf"].get("den", []), what).ravel()
+        _require_finite(num, what)
+        _require_finite(den, what)
+        if den.size == 0 or not np.any(den):
+            raise FormError(f"{what}: the denominator is zero")
+        return num, den
+
+    def compare(self, got, expected):
+        num, den = got
+        enum, eden = expected
+        for s in self.probes:
+            g = np.polyval(num, s) / np.polyval(den, s)
+            e = np.polyval(enum, s) / np.polyval(eden, s)
+            if not abs(g - e) <= self.rtol * abs(e) + 1e-12:
+                return Mismatch(f"value at s = {_fmt(s)}", _fmt(e), _fmt(g))
+        return None
+
+
+@dataclass(frozen=True)
+class Axes(Form):
+    """A 3x3 matrix whose columns are unit axes; each column may be flipped in sign."""
+
+    atol: float = 1e-6
+
+    def describe(self) -> str:
+        return "a 3x3 array whose columns are unit vectors"
+
+    def read(self, tree, what="the result"):
+        return Matrix((3, 3)).read(tree, what)
+
+    def compare(self, got, expected):
+        expected = np.asarray(expected, dtype=float)
+        for j in range(3):
+            g, e = got[:, j], expected[:, j]
+            if min(np.max(np.abs(g - e)), np.max(np.abs(g + e))) > self.atol:
+                return Mismatch(f"axis (column) {j}", np.array2string(e, precision=4),
+                                np.array2string(g, precision=4))
+        return None
+
+
+@dataclass(frozen=True)
+class Tuple(Form):
+    """A fixed-length tuple (or list) of parts, each with its own form."""
+
+    parts: tuple[Form, ...] = ()
+    names: tuple[str, ...] = field(default=())
+    periods: tuple[float | None, ...] = field(default=())
+
+    def describe(self) -> str:
+        inner = ", ".join(self.names or [p.describe() for p in self.parts])
+        return f"a tuple of {len(self.parts)} ({inner})"
+
+    def read(self, tree, what="the result"):
+        if not isinstance(tree, list) or len(tree) != len(self.parts):
+            raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
+        return tuple(
+            part.read(t, f"{what} part {i}" + (f" ({self.names[i]})" if self.names else ""))
+            for i, (part, t) in enumerate(zip(self.parts, tree, strict=True))
+        )
+
+    def compare(self, got, expected):
+        for i, (part, g, e) in enumerate(zip(self.parts, got, expected, strict=True)):
+            period = self.periods[i] if i < len(self.periods) else None
+            if period and isinstance(part, Real):
+                g = e + math.remainder(g - e, period)
+            m = part.compare(g, e)
+            if m is not None:
+                name = self.names[i] if i < len(self.names) else f"part {i}"
+                return Mismatch(f"{name}: {m.where}", m.expected, m.got)
+        return None

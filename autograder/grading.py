@@ -1,0 +1,478 @@
+"""The grading pipeline: a folder of submissions in, gradebook, ``grades.csv`` and feedback out.
+
+``grade_assignment`` takes nbgrader's layout (``SUBMISSIONS/<student_id>/<assignment>/<nb>.ipynb``) and
+an output folder that it makes into an nbgrader course root (``source/``, ``release/``,
+``submitted/``, ``autograded/``, ``feedback/``, ``gradebook.db``).  Submissions are graded in parallel
+worker processes; each worker runs the student's code sealed (:mod:`autograder.sandbox`) and judges
+the outputs (:mod:`autograder.checks`).  Only the main process writes: the autograded notebooks, then
+the gradebook (one transaction per submission), then a ledger entry.  A rerun after an interruption
+skips submissions whose ledger entry matches their files, so it finishes the rest and gives the same
+grades.  A second grader on the same output folder is refused while the first holds the lock.
+"""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import hashlib
+import json
+import os
+import secrets
+import shutil
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import nbformat
+
+from . import registry
+from .checks import CheckResult, calls_for, judge
+from .nbgrader_course import COURSE_ROOT, api
+from .sandbox import Limits, run_sealed
+from .submission import SubmissionError, inspect, read_notebook, released_layout
+
+__all__ = ["GraderBusy", "GradeReport", "grade_assignment", "prepare_course"]
+
+CSV_COLUMNS = ["student_id", "assignment", "notebook", "exercise", "score", "max_score", "status", "message"]
+LEDGER_VERSION = 1
+
+
+class GraderBusy(RuntimeError):
+    """Another grader holds the output folder."""
+
+
+@dataclass
+class GradeReport:
+    """Summary of a grading run."""
+
+    assignment: str
+    out: Path
+    graded: list[str] = field(default_factory=list)
+    resumed: list[str] = field(default_factory=list)
+    rows: list[dict] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def totals(self) -> dict[str, tuple[float, float]]:
+        """Student -> (auto score, max auto score) over the auto-graded exercises."""
+        out: dict[str, list[float]] = {}
+        for row in self.rows:
+            acc = out.setdefault(row["student_id"], [0.0, 0.0])
+            if row["status"] != "manual":
+                acc[0] += float(row["score"] or 0)
+                acc[1] += float(row["max_score"])
+        return {k: (v[0], v[1]) for k, v in out.items()}
+
+
+# ---------------------------------------------------------------------------------------------
+# The output course
+
+
+def _digest_dir(path: Path) -> str:
+    h = hashlib.sha256()
+    for f in sorted(p for p in Path(path).rglob("*") if p.is_file()):
+        h.update(str(f.relative_to(path)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def prepare_course(assignment: str, out: Path, *, source_root: Path = COURSE_ROOT,
+                   db_url: str | None = None) -> Path:
+    """Make ``out`` an nbgrader course holding ``assignment``, released and in the gradebook.
+
+    Returns the folder of released notebooks.
+    """
+    src = Path(source_root) / "source" / assignment
+    if not src.is_dir():
+        raise FileNotFoundError(f"no source for assignment {assignment!r} in {src.parent}")
+    state = out / ".dyncourse"
+    state.mkdir(parents=True, exist_ok=True)
+    digest = _digest_dir(src)
+    stamp = state / f"{assignment}.source-sha256"
+    release = out / "release" / assignment
+    if stamp.exists() and stamp.read_text() == digest and release.is_dir():
+        return release
+    dest = out / "source" / assignment
+    if dest.exists():
+        shutil.rmtree(dest)
+    shutil.copytree(src, dest, ignore=shutil.ignore_patterns(".ipynb_checkpoints", "__pycache__"))
+    result = api(out, db_url).generate_assignment(assignment, force=True, create=True)
+    if not result.get("success"):
+        raise RuntimeError(f"nbgrader generate_assignment failed for {assignment}:\n{result.get('log', '')}"
+                           f"\n{result.get('error', '')}")
+    stamp.write_text(digest)
+    return release
+
+
+def _seed(out: Path) -> int:
+    path = out / ".dyncourse" / "seed"
+    if not path.exists():
+        _atomic_write(path, str(secrets.randbelow(2**31)))
+    return int(path.read_text())
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+# ---------------------------------------------------------------------------------------------
+# One submission (runs in a worker process)
+
+
+def _result_output(result: CheckResult) -> dict:
+    data = {"text/plain": result.text(), "text/html": result._repr_html_()}
+    if result.figure_png:
+        import base64
+
+        data["image/png"] = base64.b64encode(result.figure_png).decode()
+    return nbformat.v4.new_output("display_data", data=data)
+
+
+def _fault_hook(student: str) -> None:
+    """Fault injection for the robustness tests: ``DYNCOURSE_FAULT=kill-once:<student>:<marker>``."""
+    spec = os.environ.get("DYNCOURSE_FAULT", "")
+    if not spec.startswith("kill"):
+        return
+    kind, who, *rest = spec.split(":", 2)
+    if who != student:
+        return
+    if kind == "kill-once":
+        marker = Path(rest[0])
+        if marker.exists():
+            return
+        marker.write_text("killed once")
+    os._exit(137)
+
+
+def grade_submission(task: dict) -> dict:
+    """Grade one student's submission of one assignment; returns plain data for the main process."""
+    student = task["student"]
+    _fault_hook(student)
+    exercises = {ex.grade_id: ex for ex in registry.by_assignment(task["assignment"])}
+    limits = Limits(**task.get("limits", {}))
+    rows, grades, autograded, notes = [], {}, {}, []
+    for nb_name, released_path in task["notebooks"].items():
+        released = nbformat.read(released_path, as_version=4)
+        layout = released_layout(released)
+        path = Path(task["submission"]) / f"{nb_name}.ipynb"
+        results: dict[str, CheckResult] = {}
+        try:
+            submitted = read_notebook(path)
+            insp = inspect(submitted, released)
+        except SubmissionError as exc:
+            submitted, insp = None, None
+            for gid, cell in layout.items():
+                ex = exercises.get(gid)
+                results[gid] = CheckResult(ex.id if ex else gid, 0.0, cell.points, exc.status, exc.message)
+        if insp is not None:
+            todo = []
+            for gid, cell in layout.items():
+                ex = exercises.get(gid)
+                if cell.manual:
+                    continue
+                if ex is None:
+                    results[gid] = CheckResult(gid, 0.0, cell.points, "error",
+                                               f"no registered exercise for check cell {gid}")
+                elif gid in insp.tampered:
+                    results[gid] = CheckResult.zero(ex, "tampered", insp.tampered[gid])
+                else:
+                    todo.append(ex)
+            cases = {ex.id: ex.make_cases(task["seed"]) for ex in todo}
+            outcome = run_sealed(insp.code_cells, [calls_for(ex, cases[ex.id]) for ex in todo],
+                                 limits=limits, hidden=task.get("hidden", ()))
+            if outcome.skipped_cells:
+                notes.extend(f"{nb_name}: {why}" for why in outcome.skipped_cells.values())
+            for ex in todo:
+                if ex.id in outcome.failures:
+                    status, message = outcome.failures[ex.id]
+                    results[ex.grade_id] = CheckResult.zero(ex, status, message)
+                elif ex.id in outcome.missing or ex.id not in outcome.outputs:
+                    hint = _missing_hint(ex, outcome)
+                    results[ex.grade_id] = CheckResult.zero(ex, "missing", hint)
+                else:
+                    results[ex.grade_id] = judge(ex, cases[ex.id], outcome.outputs[ex.id], seed=task["seed"])
+            for gid, cell in layout.items():
+                if cell.manual and gid in insp.tampered:
+                    results[gid] = CheckResult(gid, 0.0, cell.points, "tampered", insp.tampered[gid])
+        for gid, cell in layout.items():
+            res = results.get(gid)
+            if cell.manual and (res is None or res.status not in ("tampered", "error", "missing")):
+                rows.append(_row(task, nb_name, gid, None, cell.points, "manual", "waits for a person"))
+                grades[f"{nb_name}/{gid}"] = [None, True]
+                continue
+            rows.append(_row(task, nb_name, res.exercise, res.score, res.max_score, res.status, res.message))
+            grades[f"{nb_name}/{gid}"] = [res.score, False]
+        autograded[nb_name] = nbformat.writes(_autograded_notebook(submitted, released, layout, results))
+    return {"student": task["student"], "rows": rows, "grades": grades, "autograded": autograded,
+            "notes": notes, "digest": task["digest"]}
+
+
+def _missing_hint(ex, outcome) -> str:
+    msg = f"{ex.function} is not defined: run-able code defining `def {ex.signature}:` was not found"
+    errors = [e for e in outcome.cell_errors.values()]
+    if errors:
+        msg += f" (a cell raised {errors[0][:120]})"
+    return msg
+
+
+def _row(task, nb_name, exercise, score, max_score, status, message) -> dict:
+    return {
+        "student_id": task["student"],
+        "assignment": task["assignment"],
+        "notebook": nb_name,
+        "exercise": exercise,
+        "score": "" if score is None else f"{score:g}",
+        "max_score": f"{max_score:g}",
+        "status": status,
+        "message": " ".join(str(message).split())[:500],
+    }
+
+
+def _autograded_notebook(submitted, released, layout, results):
+    """The submission with outputs cleared, check cells restored and the grader's verdicts shown."""
+    base = submitted if submitted is not None else released
+    nb = nbformat.from_dict(json.loads(nbformat.writes(base)))
+    rel_cells = {c.metadata.get("nbgrader", {}).get("grade_id"): c for c in released.cells}
+    kept, seen = [], set()
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = []
+            cell.execution_count = None
+        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        if gid in layout:
+            if gid in seen:
+                continue  # a duplicate of a graded cell is dropped
+            seen.add(gid)
+            if not layout[gid].manual or cell.cell_type != layout[gid].cell_type:
+                cell = nbformat.from_dict(json.loads(json.dumps(rel_cells[gid])))
+        kept.append(cell)
+    for gid in layout:
+        if gid not in seen:
+            kept.append(nbformat.from_dict(json.loads(json.dumps(rel_cells[gid]))))
+    for cell in kept:
+        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        if cell.cell_type == "code" and gid in results and not layout[gid].manual:
+            cell.outputs = [_result_output(results[gid])]
+    nb.cells = kept
+    return nb
+
+
+# ---------------------------------------------------------------------------------------------
+# The run
+
+
+def _submission_digest(folder: Path, notebooks) -> str:
+    h = hashlib.sha256()
+    for name in notebooks:
+        p = folder / f"{name}.ipynb"
+        h.update(name.encode())
+        try:
+            h.update(p.read_bytes() if p.is_file() and not p.is_symlink() else b"<missing>")
+        except OSError:
+            h.update(b"<unreadable>")
+    return h.hexdigest()
+
+
+class _Lock:
+    def __init__(self, path: Path, wait: bool):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.fh = open(path, "a+")
+        try:
+            fcntl.flock(self.fh, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+        except BlockingIOError:
+            self.fh.seek(0)
+            holder = self.fh.read().strip() or "another process"
+            self.fh.close()
+            raise GraderBusy(f"another `dyncourse grade` ({holder}) is grading into {path.parent.parent}; "
+                             "wait for it to finish or pass --wait") from None
+        self.fh.seek(0)
+        self.fh.truncate()
+        self.fh.write(f"pid {os.getpid()}")
+        self.fh.flush()
+
+    def release(self):
+        fcntl.flock(self.fh, fcntl.LOCK_UN)
+        self.fh.close()
+
+
+def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: int | None = None,
+                     source_root: Path = COURSE_ROOT, db_url: str | None = None, feedback: bool = True,
+                     wait: bool = False, limits: dict | None = None, progress=None) -> GradeReport:
+    """Grade every submission of ``assignment`` under ``submissions`` into ``out``.
+
+    Parameters
+    ----------
+    assignment : str
+    submissions : path
+        nbgrader layout: ``<student_id>/<assignment>/<notebook>.ipynb``.
+    out : path
+        Output course root (created); holds ``grades.csv``, ``gradebook.db``, ``autograded/``,
+        ``feedback/``.
+    workers : int, optional
+        Parallel workers (default: one per core).
+    db_url : str, optional
+        Any SQLAlchemy URL for the gradebook (default: SQLite in ``out``).
+    feedback : bool
+        Also write per-student feedback HTML with nbgrader.
+    wait : bool
+        Wait for another grader on ``out`` instead of refusing.
+    limits : dict, optional
+        Overrides of :class:`autograder.sandbox.Limits`.
+    progress : callable, optional
+        ``progress(done, total, student, text)`` after each submission.
+
+    Returns
+    -------
+    GradeReport
+    """
+    from nbgrader.api import Gradebook
+
+    t0 = time.monotonic()
+    submissions, out = Path(submissions).resolve(), Path(out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    lock = _Lock(out / ".dyncourse" / "grader.lock", wait)
+    report = GradeReport(assignment, out)
+    try:
+        release = prepare_course(assignment, out, source_root=source_root, db_url=db_url)
+        notebooks = {p.stem: str(p) for p in sorted(release.glob("*.ipynb"))}
+        db = db_url or f"sqlite:///{out / 'gradebook.db'}"
+        seed = _seed(out)
+        ledger_dir = out / ".dyncourse" / "results" / assignment
+        students = sorted(p.name for p in submissions.iterdir()
+                          if (p / assignment).is_dir() and not p.name.startswith("."))
+        tasks = []
+        for student in students:
+            folder = submissions / student / assignment
+            digest = _submission_digest(folder, notebooks)
+            entry = ledger_dir / f"{student}.json"
+            if entry.exists():
+                try:
+                    saved = json.loads(entry.read_text())
+                    if saved.get("digest") == digest and saved.get("seed") == seed \
+                            and saved.get("version") == LEDGER_VERSION:
+                        report.resumed.append(student)
+                        continue
+                except ValueError:
+                    pass
+            tasks.append({"student": student, "assignment": assignment, "submission": str(folder),
+                          "notebooks": notebooks, "seed": seed, "digest": digest, "limits": limits or {},
+                          "hidden": [str(submissions), str(out), str(source_root)]})
+
+        def commit(res: dict) -> None:
+            _commit(res, assignment, out, db, seed, ledger_dir, submissions)
+            report.graded.append(res["student"])
+            if progress:
+                got = sum(float(r["score"] or 0) for r in res["rows"] if r["status"] != "manual")
+                top = sum(float(r["max_score"]) for r in res["rows"] if r["status"] != "manual")
+                progress(len(report.graded) + len(report.resumed), len(students), res["student"],
+                         f"{got:g}/{top:g}")
+
+        _run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks)
+
+        rows = []
+        for student in students:
+            entry = ledger_dir / f"{student}.json"
+            if entry.exists():
+                rows.extend(json.loads(entry.read_text())["rows"])
+        report.rows = rows
+        _write_csv(out / "grades.csv", rows)
+        if feedback and report.graded:
+            _feedback(out, assignment, report.graded, db, workers or os.cpu_count() or 1)
+        with Gradebook(db):
+            pass  # the gradebook opens cleanly after the run
+    finally:
+        lock.release()
+    report.seconds = time.monotonic() - t0
+    return report
+
+
+def _run_pool(tasks, workers, commit, assignment, notebooks) -> None:
+    """Run ``grade_submission`` over ``tasks``; a dying worker gets its submission retried once, alone."""
+    retry: list[dict] = []
+    if tasks:
+        with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
+            futures = {pool.submit(grade_submission, t): t for t in tasks}
+            for fut in as_completed(futures):
+                try:
+                    commit(fut.result())
+                except BrokenProcessPool:
+                    retry.append(futures[fut])
+    for task in retry:  # one at a time, so a crash is attributed to the submission that caused it
+        try:
+            with ProcessPoolExecutor(max_workers=1) as pool:
+                commit(pool.submit(grade_submission, task).result())
+        except BrokenProcessPool:
+            commit(_crashed(task, notebooks))
+
+
+def _crashed(task: dict, notebooks) -> dict:
+    rows, grades = [], {}
+    exercises = {ex.grade_id: ex for ex in registry.by_assignment(task["assignment"])}
+    for nb_name, path in notebooks.items():
+        for gid, cell in released_layout(nbformat.read(path, as_version=4)).items():
+            ex = exercises.get(gid)
+            rows.append(_row(task, nb_name, ex.id if ex else gid, 0.0, cell.points, "crashed",
+                             "the grading worker died twice on this submission"))
+            grades[f"{nb_name}/{gid}"] = [0.0, False]
+    return {"student": task["student"], "rows": rows, "grades": grades, "autograded": {}, "notes": [],
+            "digest": task["digest"]}
+
+
+def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_dir: Path,
+            submissions: Path) -> None:
+    from nbgrader.api import Gradebook
+
+    student = res["student"]
+    src = submissions / student / assignment
+    dest = out / "submitted" / student / assignment
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    for p in src.glob("*.ipynb"):
+        if p.is_file() and not p.is_symlink() and p.stat().st_size <= 64 * 1024**2:
+            shutil.copy(p, dest / p.name)
+    for nb_name, text in res["autograded"].items():
+        _atomic_write(out / "autograded" / student / assignment / f"{nb_name}.ipynb", text)
+    with Gradebook(db) as gb:
+        gb.update_or_create_student(student)
+        submission = gb.update_or_create_submission(assignment, student)
+        for nb in submission.notebooks:
+            for grade in nb.grades:
+                score, manual = res["grades"].get(f"{nb.name}/{grade.name}", [0.0, False])
+                grade.auto_score = score
+                grade.needs_manual_grade = bool(manual) or grade.manual_score is not None
+        gb.db.commit()
+    _atomic_write(ledger_dir / f"{student}.json", json.dumps(
+        {"version": LEDGER_VERSION, "digest": res["digest"], "seed": seed, "rows": res["rows"],
+         "notes": res["notes"]}, indent=1))
+
+
+def _write_csv(path: Path, rows: list[dict]) -> None:
+    tmp = path.with_name(".grades.csv.tmp")
+    with open(tmp, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=CSV_COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(tmp, path)
+
+
+def _feedback_one(args) -> tuple[str, bool, str]:
+    out, assignment, student, db = args
+    result = api(Path(out), db).generate_feedback(assignment, student, force=True)
+    return student, bool(result.get("success")), result.get("error", "") or ""
+
+
+def _feedback(out: Path, assignment: str, students: list[str], db: str, workers: int) -> None:
+    jobs = [(str(out), assignment, s, db) for s in students]
+    with ProcessPoolExecutor(max_workers=max(1, min(workers, len(jobs)))) as pool:
+        for student, ok, error in pool.map(_feedback_one, jobs):
+            if not ok:
+                print(f"warning: feedback for {student} failed: {error.strip()[-300:]}", file=sys.stderr)

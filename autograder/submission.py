@@ -1,0 +1,150 @@
+"""Reading a submitted notebook against the released one: what to run, what was tampered with.
+
+Only the released notebook is trusted.  From a submission we take the student's code cells (never
+the test cells, whose source is the release's) and we check the graded cells: each check cell must
+be present once, as a code cell, with the released source and points; each written-answer cell must
+be present.  Anything else is ``tampered`` for the exercise it touches and that exercise scores zero.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import nbformat
+
+from .authoring import SKIP_TAG
+
+__all__ = ["GradedCell", "Inspection", "SubmissionError", "inspect", "read_notebook", "released_layout"]
+
+MAX_NOTEBOOK_BYTES = 64 * 1024**2
+
+
+class SubmissionError(Exception):
+    """The notebook cannot be graded at all; ``status`` and a one-line reason."""
+
+    def __init__(self, status: str, message: str):
+        super().__init__(message)
+        self.status = status
+        self.message = message
+
+
+@dataclass(frozen=True)
+class GradedCell:
+    """A graded cell of the released notebook."""
+
+    grade_id: str
+    cell_type: str
+    source: str
+    points: float
+    manual: bool
+
+
+def read_notebook(path: Path) -> nbformat.NotebookNode:
+    """Read a submitted notebook, or raise :class:`SubmissionError` saying plainly why not."""
+    path = Path(path)
+    if not path.is_file():
+        raise SubmissionError("missing", f"{path.name} was not submitted")
+    if path.is_symlink():
+        raise SubmissionError("error", f"{path.name} is a symbolic link, not a notebook file")
+    size = path.stat().st_size
+    if size > MAX_NOTEBOOK_BYTES:
+        raise SubmissionError("error", f"{path.name} is {size / 1024**2:.0f} MiB, over the 64 MiB limit")
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SubmissionError("error", f"{path.name} is not UTF-8 text (byte {exc.start})") from None
+    try:
+        data = json.loads(text)
+    except ValueError as exc:
+        raise SubmissionError("error", f"{path.name} is not valid JSON ({exc})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("cells"), list):
+        raise SubmissionError("error", f"{path.name} is not a notebook (no list of cells)")
+    major = data.get("nbformat")
+    if major != 4:
+        raise SubmissionError("error", f"{path.name} has nbformat version {major!r}; version 4 is required")
+    try:
+        nb = nbformat.from_dict(data)
+        for cell in nb.cells:
+            if not isinstance(cell.get("source", ""), str):
+                cell["source"] = "".join(cell["source"])
+            if cell.get("cell_type") not in ("code", "markdown", "raw"):
+                raise ValueError(f"unknown cell type {cell.get('cell_type')!r}")
+    except Exception as exc:
+        raise SubmissionError("error", f"{path.name} has malformed cells ({exc})") from None
+    return nb
+
+
+def _meta(cell) -> dict:
+    meta = cell.get("metadata", {}).get("nbgrader", {})
+    return meta if isinstance(meta, dict) else {}
+
+
+def released_layout(nb) -> dict[str, GradedCell]:
+    """The graded cells of a released notebook, by ``grade_id``."""
+    out = {}
+    for cell in nb.cells:
+        meta = _meta(cell)
+        if meta.get("grade"):
+            out[meta["grade_id"]] = GradedCell(
+                grade_id=meta["grade_id"],
+                cell_type=cell.cell_type,
+                source=cell.source,
+                points=float(meta.get("points", 0)),
+                manual=bool(meta.get("solution")),
+            )
+    return out
+
+
+def _locked_sources(nb) -> dict[str, str]:
+    return {_meta(c)["grade_id"]: c.source for c in nb.cells
+            if _meta(c).get("locked") and not _meta(c).get("grade") and _meta(c).get("grade_id")}
+
+
+@dataclass
+class Inspection:
+    """What the grader takes from one submitted notebook."""
+
+    code_cells: list[str] = field(default_factory=list)
+    tampered: dict[str, str] = field(default_factory=dict)  # grade_id -> reason
+    present: set[str] = field(default_factory=set)
+
+
+def inspect(submitted, released) -> Inspection:
+    """Compare ``submitted`` with ``released``: the code to run and the graded cells tampered with."""
+    layout = released_layout(released)
+    locked = _locked_sources(released)
+    result = Inspection()
+    seen: dict[str, int] = {}
+    for cell in submitted.cells:
+        meta = _meta(cell)
+        gid = meta.get("grade_id")
+        if gid in layout:
+            seen[gid] = seen.get(gid, 0) + 1
+            want = layout[gid]
+            if cell.cell_type != want.cell_type:
+                result.tampered[gid] = f"graded cell {gid} was changed from {want.cell_type} to {cell.cell_type}"
+            elif not want.manual and cell.source.rstrip() != want.source.rstrip():
+                result.tampered[gid] = f"the locked check cell {gid} was edited"
+            elif meta.get("grade") is not True or float(meta.get("points", -1)) != want.points:
+                result.tampered[gid] = f"the grading metadata of cell {gid} was edited"
+            if not want.manual:
+                continue  # check cells never run as student code
+        if cell.cell_type != "code":
+            continue
+        tags = cell.get("metadata", {}).get("tags", [])
+        if isinstance(tags, list) and SKIP_TAG in tags:
+            continue
+        source = locked.get(gid, cell.source) if gid else cell.source
+        result.code_cells.append(source)
+    for gid in layout:
+        count = seen.get(gid, 0)
+        if count == 0:
+            result.tampered.setdefault(gid, f"graded cell {gid} is missing (deleted or renamed)")
+        elif count > 1:
+            result.tampered.setdefault(gid, f"graded cell {gid} appears {count} times")
+        else:
+            result.present.add(gid)
+    return result

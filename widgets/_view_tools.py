@@ -1,0 +1,52 @@
+"""Pieces the chapter 00-04 explorer views share beyond :mod:`widgets._common`: ipympl figures, readouts.
+
+Nothing here knows any physics; the models live in the ``*_model`` modules next to each view.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Sequence
+
+from matplotlib.figure import Figure
+
+__all__ = ["fmt", "ipympl_figure", "readout_table"]
+
+
+def ipympl_figure(figsize: tuple[float, float], **kwargs) -> Figure:
+    """A Matplotlib figure whose canvas is an ipympl widget, whatever backend the notebook uses.
+
+    The figure is made outside pyplot (so it never shows up in a later ``plt.show()`` and needs no
+    ``%matplotlib widget``); display ``fig.canvas``.  The header and the resize handle are hidden: the
+    explorer lays its figures out itself.
+    """
+    from ipympl.backend_nbagg import Canvas, FigureManager
+
+    fig = Figure(figsize=figsize, **kwargs)
+    canvas = Canvas(fig)
+    FigureManager(canvas, 0)
+    canvas.header_visible = False
+    canvas.footer_visible = False
+    canvas.resizable = False
+    canvas.toolbar_position = "left"
+    return fig
+
+
+def fmt(x: float, digits: int = 4) -> str:
+    """A number for a readout: ``digits`` significant figures, a true minus sign, ``inf``/``nan`` spelled."""
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "&ndash;"
+    if math.isinf(x):
+        return "&infin;" if x > 0 else "&minus;&infin;"
+    return f"{x:.{digits}g}".replace("-", "&minus;")
+
+
+def readout_table(header: Sequence[str], rows: Sequence[Sequence[str]], css_class: str = "") -> str:
+    """HTML for a small readout table; cells are HTML already (use :func:`fmt` for numbers)."""
+    head = "".join(f"<th style='padding:1px 8px;text-align:left'>{h}</th>" for h in header)
+    body = "".join(
+        "<tr>" + "".join(f"<td style='padding:1px 8px'>{c}</td>" for c in row) + "</tr>" for row in rows
+    )
+    return (f"<table class='{html.escape(css_class)}' style='border-collapse:collapse;font-size:13px'>"
+            f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
