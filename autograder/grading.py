@@ -21,6 +21,7 @@ import secrets
 import shutil
 import sys
 import time
+import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -34,7 +35,7 @@ from .nbgrader_course import COURSE_ROOT, api
 from .sandbox import Limits, run_sealed
 from .submission import SubmissionError, inspect, read_notebook, released_layout
 
-__all__ = ["GraderBusy", "GradeReport", "grade_assignment", "prepare_course"]
+__all__ = ["GraderBusy", "GradeReport", "grade_assignment", "ledger_rows", "prepare_course"]
 
 CSV_COLUMNS = ["student_id", "assignment", "notebook", "exercise", "score", "max_score", "status", "message"]
 LEDGER_VERSION = 1
@@ -377,13 +378,8 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
 
         _run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks)
 
-        rows = []
-        for student in students:
-            entry = ledger_dir / f"{student}.json"
-            if entry.exists():
-                rows.extend(json.loads(entry.read_text())["rows"])
-        report.rows = rows
-        _write_csv(out / "grades.csv", rows)
+        report.rows = [r for r in ledger_rows(out) if r["assignment"] == assignment]
+        _write_csv(out / "grades.csv", ledger_rows(out))
         if feedback and report.graded:
             _feedback(out, assignment, report.graded, db, workers or os.cpu_count() or 1)
         with Gradebook(db):
@@ -441,7 +437,9 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
             shutil.copy(p, dest / p.name)
     for nb_name, text in res["autograded"].items():
         _atomic_write(out / "autograded" / student / assignment / f"{nb_name}.ipynb", text)
-    with Gradebook(db) as gb:
+    with warnings.catch_warnings(), Gradebook(db) as gb:
+        # nbgrader's own ORM use triggers SQLAlchemy autoflush warnings; they are not ours to fix.
+        warnings.simplefilter("ignore")
         gb.update_or_create_student(student)
         submission = gb.update_or_create_submission(assignment, student)
         for nb in submission.notebooks:
@@ -453,6 +451,17 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
     _atomic_write(ledger_dir / f"{student}.json", json.dumps(
         {"version": LEDGER_VERSION, "digest": res["digest"], "seed": seed, "rows": res["rows"],
          "notes": res["notes"]}, indent=1))
+
+
+def ledger_rows(out: Path) -> list[dict]:
+    """Every graded row recorded in ``out``, all assignments, sorted by student then assignment."""
+    rows = []
+    for entry in sorted((Path(out) / ".dyncourse" / "results").glob("*/*.json")):
+        try:
+            rows.extend(json.loads(entry.read_text())["rows"])
+        except (ValueError, KeyError):
+            continue
+    return sorted(rows, key=lambda r: (r["student_id"], r["assignment"]))
 
 
 def _write_csv(path: Path, rows: list[dict]) -> None:

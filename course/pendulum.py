@@ -156,7 +156,8 @@ def pendulum_period(theta0, p, *, rtol=1e-11, atol=1e-12):
 
 
 def _sample_state(rng, p):
-    # Any angle short of the inverted position, any rate up to that of a release from the horizontal.
+    # Angles short of the inverted position; rates up to a little more than a release from the horizontal
+    # reaches at the bottom (sqrt(2 g / l)).
     omega = math.sqrt(p["g"] / p["l"])
     return np.array([rng.uniform(-3.0, 3.0), rng.uniform(-1.5 * omega, 1.5 * omega)])
 

@@ -94,7 +94,8 @@ def time_series(ax, result: SimulationResult, names: Sequence[str] | str, *, uni
     lines = []
     for name in names:
         label = name if one_unit else axis_label(name, u.get(name))
-        lines += ax.plot(result.t, _column(result, name), label=label, **line_kw)
+        values = _column(result, name)
+        lines += ax.plot(result.t, values, label=label, **line_kw)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(axis_label(", ".join(names), shared.pop()) if one_unit else "state")
     ax.legend()

@@ -33,12 +33,17 @@ def ipympl_figure(figsize: tuple[float, float], **kwargs) -> Figure:
     return fig
 
 
-def fmt(x: float, digits: int = 4) -> str:
-    """A number for a readout: ``digits`` significant figures, a true minus sign, ``inf``/``nan`` spelled."""
-    if x is None or (isinstance(x, float) and math.isnan(x)):
+def fmt(x: float, digits: int = 4, tiny: float = 0.0) -> str:
+    """A number for a readout: ``digits`` significant figures, a true minus sign, ``inf``/``nan`` spelled.
+
+    Values smaller in magnitude than ``tiny`` (rounding noise in a component that is zero) print as 0.
+    """
+    if x is None or math.isnan(x):
         return "&ndash;"
     if math.isinf(x):
         return "&infin;" if x > 0 else "&minus;&infin;"
+    if abs(x) <= tiny or x == 0.0:
+        x = 0.0
     return f"{x:.{digits}g}".replace("-", "&minus;")
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 
 import control
 import numpy as np
@@ -42,7 +43,7 @@ __all__ = [
 
 DEFAULT_NUM = (2.0, 1.0)
 DEFAULT_DEN = (1.0, 4.0, 5.0)
-"""The guide's example (section 2.8.2): ``F(s) = (2s + 1) / (s^2 + 4s + 5)``, poles ``-2 +/- i``, zero -1/2."""
+"""The guide's example (section 2.8.2): ``(2s + 1) / (s^2 + 4s + 5)``, poles ``-2 +/- i``, zero ``-1/2``."""
 
 MAX_ORDER = 8
 """Most poles (and so most zeros) the plotter accepts; beyond that the plots say little more."""
@@ -218,9 +219,7 @@ class PoleZeroResponse:
     stability : str
         ``course.laplace.pole_stability`` of the poles.
     t : ndarray
-        Times [s].
-    impulse, step : ndarray
-        Impulse response (without any ``D delta(t)``) and step response at ``t``.
+        Times [s] for :attr:`impulse` and :attr:`step` (computed when first asked for).
     omega, magnitude : ndarray
         Frequencies [rad/s] and ``|G(i omega)|``.
     feedthrough : float
@@ -240,8 +239,6 @@ class PoleZeroResponse:
     gain: float
     stability: str
     t: np.ndarray
-    impulse: np.ndarray
-    step: np.ndarray
     omega: np.ndarray
     magnitude: np.ndarray
     feedthrough: float
@@ -249,13 +246,26 @@ class PoleZeroResponse:
     latex: str
     notes: tuple
 
+    @cached_property
+    def impulse(self) -> np.ndarray:
+        """Impulse response at :attr:`t` (without any ``D delta(t)``), by ``control.impulse_response``."""
+        with warnings.catch_warnings():
+            # python-control warns that a biproper system's delta(t) is not in the samples; notes say so.
+            warnings.simplefilter("ignore", UserWarning)
+            return np.asarray(control.impulse_response(self.sys, T=self.t).outputs, dtype=float)
+
+    @cached_property
+    def step(self) -> np.ndarray:
+        """Unit-step response at :attr:`t`, by ``control.step_response``."""
+        return np.asarray(control.step_response(self.sys, T=self.t).outputs, dtype=float)
+
     @property
     def magnitude_db(self) -> np.ndarray:
         """``20 log10 |G(i omega)|`` [dB]; ``-inf`` where ``G`` vanishes."""
         with np.errstate(divide="ignore"):
             return 20.0 * np.log10(self.magnitude)
 
-    @property
+    @cached_property
     def sys(self):
         """The system as a ``control.TransferFunction``."""
         return control.tf(self.num, self.den)
@@ -486,11 +496,6 @@ class PoleZeroModel:
         horizon = response_horizon(poles)
         t = np.linspace(0.0, horizon, self.n_samples)
         notes = []
-        with warnings.catch_warnings():
-            # python-control warns that a biproper system's delta(t) is not in the samples; we say so below.
-            warnings.simplefilter("ignore", UserWarning)
-            impulse = np.asarray(control.impulse_response(sys, T=t).outputs, dtype=float)
-        step = np.asarray(control.step_response(sys, T=t).outputs, dtype=float)
         omega = frequency_grid(poles, zeros)
         magnitude = np.asarray(control.frequency_response(sys, omega).magnitude, dtype=float).ravel()
         feedthrough = float(num[0] / den[0]) if num.size == den.size else 0.0
@@ -502,7 +507,7 @@ class PoleZeroModel:
             notes.append("unstable: a pole in the right half-plane (or a repeated one on the axis) makes the "
                          "response grow without bound")
         if np.any(np.abs(poles) < 1e-12):
-            notes.append("a pole at s = 0 is an integrator: the impulse response tends to a constant")
+            notes.append("a pole at s = 0 is an integrator (1/s): it adds a constant to the impulse response")
         pole_damping = []
         for e in self._poles:
             if abs(e.value) > 0.0:
@@ -511,6 +516,6 @@ class PoleZeroModel:
         latex = rf"G(s) = \dfrac{{{poly_latex(num)}}}{{{poly_latex(den)}}}"
         return PoleZeroResponse(
             num=num, den=den, poles=poles, zeros=zeros, gain=self._gain, stability=stability, t=t,
-            impulse=impulse, step=step, omega=omega, magnitude=magnitude, feedthrough=feedthrough,
+            omega=omega, magnitude=magnitude, feedthrough=feedthrough,
             pole_damping=pole_damping, latex=latex, notes=tuple(notes),
         )

@@ -225,3 +225,32 @@ def test_misconceptions_are_wrong():
     for m in by_fn["projectile_range"]:
         right, wrong = projectile_range(**LAUNCH, p=P), m(**LAUNCH, p=P)
         assert abs(wrong - right) > 1e-3 * right, m.name
+
+
+# --- the errata fragments of chapters 01, 03 and 04 and the catalogues' references to them -------------
+
+
+def test_errata_fragments_and_references_resolve():
+    """Every `errata="name:k"` in these chapters' catalogues names an existing entry, and every entry's
+    'Shown by' names a test that exists."""
+    import importlib
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    entries = {}
+    for name in ("coordinates", "projectile", "momentum", "rotating_frames"):
+        text = (root / "course" / "errata" / f"{name}.md").read_text()
+        blocks = text.split("### ")[1:]
+        entries[name] = len(blocks)
+        for block in blocks:
+            assert "- Seed:" in block and "- Right:" in block, block[:60]
+            (node,) = re.findall(r"- Shown by: `([^`]+)`", block)
+            path, test_name = node.split("::")
+            assert f"def {test_name}(" in (root / path).read_text(), node
+    for name in ("coordinates", "bowl", "projectile", "momentum", "rotating_frames", "hoop"):
+        module = importlib.import_module(f"autograder.misconceptions.{name}")
+        for m in vars(module).values():
+            if isinstance(m, Misconception) and m.errata:
+                fragment, k = m.errata.split(":")
+                assert 1 <= int(k) <= entries[fragment], m.errata

@@ -4,8 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.special import ellipj
 from scipy.spatial.transform import Rotation
+from scipy.special import ellipj
 
 from autograder.misconceptions import rigid_body as catalogue
 from course.rigid_body import RIGID_BODY, euler_rhs, principal_moments
@@ -61,7 +61,8 @@ def test_products_of_inertia_enter_with_a_minus_sign():
     right = _point_mass_inertia(masses, points)
     seed = _point_mass_inertia(masses, points, seed_sign=True)
     for n in Rotation.random(5, random_state=rng).apply([1.0, 0.0, 0.0]):
-        by_definition = sum(m * np.linalg.norm(np.cross(r, n)) ** 2 for m, r in zip(masses, points, strict=True))
+        by_definition = sum(m * np.linalg.norm(np.cross(r, n)) ** 2
+                            for m, r in zip(masses, points, strict=True))
         assert n @ right @ n == pytest.approx(by_definition, rel=1e-12)
         assert n @ seed @ n != pytest.approx(by_definition, rel=1e-3)
     # Principal moments are the extreme moments about any axis: the seed's matrix gets them wrong.

@@ -312,7 +312,7 @@ def open_notebook(page, server: LabServer, relpath: str, *, timeout: float = 120
     page.goto(server.url(f"lab/tree/{relpath}"), wait_until="domcontentloaded", timeout=ms)
     page.wait_for_function(_NOTEBOOK_READY_JS, timeout=ms, polling=250)
     # Give the notebook the whole window: the file browser would only push the widget out of the shot.
-    page.evaluate("() => { const shell = window.jupyterapp.shell; shell.collapseLeft(); shell.collapseRight(); }")
+    page.evaluate("() => { const sh = window.jupyterapp.shell; sh.collapseLeft(); sh.collapseRight(); }")
     page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     page.wait_for_function(_CELLS_DONE_JS, timeout=ms, polling=200)
     errors = page.evaluate(_CELL_ERRORS_JS)

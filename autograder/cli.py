@@ -1,0 +1,215 @@
+"""The ``dyncourse`` command: the instructor's side of the course.
+
+Run ``dyncourse --help`` for the list of commands and ``dyncourse COMMAND --help`` for each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+def _cmd_release(args) -> int:
+    from .release import release
+
+    for folder in release(args.assignments):
+        print(f"released {folder.name} -> {folder}")
+    return 0
+
+
+def _cmd_validate(args) -> int:
+    from .validate import validate
+
+    findings = validate(args.assignments)
+    bad = [f for f in findings if not f.ok]
+    current = None
+    for f in findings:
+        if f.assignment != current:
+            current = f.assignment
+            print(f"\n{current}")
+        if args.verbose or not f.ok:
+            print(f"  [{'ok' if f.ok else 'FAIL'}] {f.subject}: {f.expectation} ({f.detail})")
+    by = {}
+    for f in findings:
+        by.setdefault((f.assignment, f.expectation), [0, 0])[0 if f.ok else 1] += 1
+    print("\nsummary")
+    for (assignment, expectation), (ok, fail) in sorted(by.items()):
+        print(f"  {assignment:24s} {expectation:34s} {ok} ok, {fail} failing")
+    print(f"\n{len(findings) - len(bad)} of {len(findings)} expectations hold")
+    return 1 if bad else 0
+
+
+def _progress(done, total, student, text):
+    print(f"[{done}/{total}] {student}: {text}", file=sys.stderr, flush=True)
+
+
+def _cmd_grade(args) -> int:
+    from .grading import GraderBusy, grade_assignment
+    from .table import grade_table
+
+    limits = {}
+    if args.timeout:
+        limits = {"total_seconds": args.timeout}
+    try:
+        report = grade_assignment(args.assignment, Path(args.submissions), Path(args.out), workers=args.workers,
+                                  db_url=args.db, feedback=not args.no_feedback, wait=args.wait,
+                                  limits=limits, progress=None if args.quiet else _progress)
+    except GraderBusy as exc:
+        print(f"dyncourse grade: {exc}", file=sys.stderr)
+        return 3
+    print(grade_table(report.rows))
+    n = len(report.graded) + len(report.resumed)
+    rate = len(report.graded) / report.seconds * 60 if report.seconds and report.graded else 0.0
+    print(f"\n{n} submissions ({len(report.resumed)} unchanged, skipped) in {report.seconds:.1f} s"
+          + (f", {rate:.0f} per minute" if rate else "") + f"; grades in {Path(args.out) / 'grades.csv'}")
+    return 0
+
+
+def _cmd_feedback(args) -> int:
+    from .nbgrader_course import api
+
+    nb_api = api(Path(args.out), args.db)
+    students = [args.student] if args.student else None
+    if students is None:
+        folder = Path(args.out) / "autograded"
+        students = sorted(p.name for p in folder.iterdir() if (p / args.assignment).is_dir()) if folder.is_dir() else []
+    failed = 0
+    for s in students:
+        result = nb_api.generate_feedback(args.assignment, s, force=True)
+        ok = result.get("success")
+        failed += not ok
+        print(f"{s}: {'feedback written' if ok else 'FAILED: ' + (result.get('error') or '')[-300:]}")
+    return 1 if failed else 0
+
+
+def _cmd_export(args) -> int:
+    from .export import export
+
+    path = export(Path(args.out), fmt=args.format, to=Path(args.to) if args.to else None, db_url=args.db)
+    print(f"wrote {path}")
+    return 0
+
+
+def _cmd_exercises(args) -> int:
+    from .registry import all_exercises
+
+    exercises = [ex for ex in all_exercises().values() if not args.assignment or ex.assignment == args.assignment]
+    if args.json:
+        print(json.dumps([ex.summary() for ex in exercises], indent=1))
+        return 0
+    current = None
+    for ex in exercises:
+        if ex.assignment != current:
+            current = ex.assignment
+            print(f"\n{current}")
+        print(f"  {ex.signature:70s} {ex.points:g} pts  {ex.description}")
+    return 0
+
+
+def _cmd_lab(args) -> int:
+    from .lab import lab_command
+
+    cmd = lab_command(instructor=args.instructor, port=args.port, work=Path(args.work) if args.work else None,
+                      dry_run=args.dry_run)
+    if args.dry_run:
+        print(" ".join(cmd))
+    return 0
+
+
+def _cmd_demo(args) -> int:
+    from .demo import run_demo
+
+    return run_demo(Path(args.out), workers=args.workers)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``dyncourse`` (one sub-command per instructor task)."""
+    parser = argparse.ArgumentParser(
+        prog="dyncourse",
+        description="Engineering dynamics courseware: release, validate and grade the nbgrader assignments.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    p = sub.add_parser("release", help="generate the student versions (nbgrader generate_assignment)",
+                       description="Release assignments into assignments/release/<assignment>/ (all when none is named).")
+    p.add_argument("assignments", nargs="*", metavar="ASSIGNMENT")
+    p.set_defaults(func=_cmd_release)
+
+    p = sub.add_parser("validate", help="check that solutions, stubs and misconceptions grade as intended",
+                       description="For each assignment: the solution scores full marks, the released stub scores "
+                                   "zero, every catalogued misconception loses points.")
+    p.add_argument("assignments", nargs="*", metavar="ASSIGNMENT")
+    p.add_argument("-v", "--verbose", action="store_true", help="list every expectation, not only failures")
+    p.set_defaults(func=_cmd_validate)
+
+    p = sub.add_parser("grade", help="grade a folder of submissions, sealed and in parallel",
+                       description="Grade SUBMISSIONS/<student_id>/<ASSIGNMENT>/*.ipynb into OUT (an nbgrader course "
+                                   "root): OUT/grades.csv, OUT/gradebook.db, OUT/autograded/, OUT/feedback/.")
+    p.add_argument("assignment", metavar="ASSIGNMENT")
+    p.add_argument("--submissions", required=True, metavar="DIR")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--workers", type=int, default=None, metavar="N", help="parallel workers (default: one per core)")
+    p.add_argument("--db", default=None, metavar="URL", help="gradebook SQLAlchemy URL (default: SQLite in OUT)")
+    p.add_argument("--no-feedback", action="store_true", help="skip the feedback HTML")
+    p.add_argument("--wait", action="store_true", help="wait for another grader on OUT instead of refusing")
+    p.add_argument("--timeout", type=float, default=None, metavar="S", help="wall-clock limit per notebook run")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=_cmd_grade)
+
+    p = sub.add_parser("feedback", help="(re)write feedback HTML from the gradebook",
+                       description="Run nbgrader generate_feedback (hidden tests cleared) for graded students.")
+    p.add_argument("assignment", metavar="ASSIGNMENT")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--student", default=None)
+    p.add_argument("--db", default=None, metavar="URL")
+    p.set_defaults(func=_cmd_feedback)
+
+    p = sub.add_parser("export", help="export grades (CSV, or a Canvas gradebook import)",
+                       description="Export the gradebook of OUT, manual grades included.")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--format", choices=("csv", "canvas"), default="csv")
+    p.add_argument("--to", default=None, metavar="FILE")
+    p.add_argument("--db", default=None, metavar="URL")
+    p.set_defaults(func=_cmd_export)
+
+    p = sub.add_parser("exercises", help="list the graded functions (the exercise registry)",
+                       description="Every graded exercise: signature, points, answer form, rubric, misconceptions.")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--assignment", default=None)
+    p.set_defaults(func=_cmd_exercises)
+
+    p = sub.add_parser("lab", help="open the course in JupyterLab (student view; --instructor for authoring)",
+                       description="Start JupyterLab on 127.0.0.1 and print its URL.")
+    p.add_argument("--instructor", action="store_true", help="source notebooks, create-assignment and formgrader")
+    p.add_argument("--port", type=int, default=8888)
+    p.add_argument("--work", default=None, metavar="DIR", help="the student's working folder (default: work/)")
+    p.add_argument("--dry-run", action="store_true", help="prepare the folders and print the command only")
+    p.set_defaults(func=_cmd_lab)
+
+    p = sub.add_parser("demo", help="release, grade the shipped samples, print the grade table",
+                       description="The whole cycle on assignments/samples/.")
+    p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "demo-output"), metavar="DIR")
+    p.add_argument("--workers", type=int, default=None, metavar="N")
+    p.set_defaults(func=_cmd_demo)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``dyncourse`` console script."""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (KeyError, FileNotFoundError, RuntimeError, ValueError) as exc:
+        print(f"dyncourse {args.command}: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

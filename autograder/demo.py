@@ -1,0 +1,48 @@
+"""``dyncourse demo``: the whole instructor cycle on the shipped sample submissions.
+
+Releases every assignment, grades ``assignments/samples/`` (nbgrader layout, a few students per
+assignment: complete, partly wrong, broken) sealed and in parallel into ``demo-output/``, writes the
+feedback, and prints the grade table.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .grading import grade_assignment
+from .nbgrader_course import COURSE_ROOT, PROJECT_ROOT, assignment_ids
+from .release import release
+from .table import grade_table
+
+__all__ = ["run_demo"]
+
+SAMPLES = COURSE_ROOT / "samples"
+
+
+def run_demo(out: Path = PROJECT_ROOT / "demo-output", workers: int | None = None, echo=print) -> int:
+    """Run the demo; returns an exit status (0 when every submission was graded)."""
+    assignments = assignment_ids(COURSE_ROOT)
+    if not assignments:
+        echo("the course has no assignments under assignments/source")
+        return 1
+    echo(f"releasing {len(assignments)} assignments into {COURSE_ROOT / 'release'}")
+    release(assignments)
+    rows = []
+    for assignment in assignments:
+        has = [p for p in SAMPLES.iterdir() if (p / assignment).is_dir()] if SAMPLES.is_dir() else []
+        if not has:
+            echo(f"{assignment}: no sample submissions")
+            continue
+        report = grade_assignment(
+            assignment, SAMPLES, out, workers=workers,
+            progress=lambda done, total, student, text, a=assignment: echo(
+                f"  {a} [{done}/{total}] {student}: {text}"),
+        )
+        echo(f"{assignment}: graded {len(report.graded)} submissions in {report.seconds:.1f} s "
+             f"({len(report.resumed)} unchanged since the last run)")
+        rows += report.rows
+    echo("")
+    echo(grade_table(rows))
+    echo("")
+    echo(f"grades: {out / 'grades.csv'}   feedback: {out / 'feedback'}   gradebook: {out / 'gradebook.db'}")
+    return 0

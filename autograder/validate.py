@@ -1,0 +1,95 @@
+"""``dyncourse validate``: does each assignment grade the way its author means?
+
+For every assignment, through the real sealed pipeline:
+
+* the instructor version (the source notebook, solutions in place) scores full marks on every
+  auto-graded exercise;
+* the released version (solutions replaced by stubs) scores zero on every one;
+
+and, for every catalogued misconception, the exercise's checks take points off it (and say which
+mistake it is).
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import registry
+from .checks import judge, run_locally
+from .grading import grade_assignment, prepare_course
+from .misconceptions import catalogue
+from .nbgrader_course import COURSE_ROOT, assignment_ids
+
+__all__ = ["Finding", "validate"]
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One line of the validation report."""
+
+    assignment: str
+    subject: str
+    expectation: str
+    ok: bool
+    detail: str
+
+
+def _pipeline_findings(assignment: str, root: Path, tmp: Path) -> list[Finding]:
+    out = tmp / "out"
+    release = prepare_course(assignment, out, source_root=root)
+    subs = tmp / "subs"
+    for who, folder in (("instructor", Path(root) / "source" / assignment), ("released", release)):
+        dest = subs / who / assignment
+        dest.mkdir(parents=True)
+        for nb in folder.glob("*.ipynb"):
+            shutil.copy(nb, dest / nb.name)
+    report = grade_assignment(assignment, subs, out, source_root=root, feedback=False)
+    findings = []
+    for row in report.rows:
+        if row["status"] == "manual":
+            continue
+        score, top = float(row["score"] or 0), float(row["max_score"])
+        if row["student_id"] == "instructor":
+            ok = score == top
+            findings.append(Finding(assignment, row["exercise"], "solution scores full marks", ok,
+                                    f"{score:g}/{top:g} {row['status']}: {row['message'][:160]}"))
+        else:
+            ok = score == 0
+            findings.append(Finding(assignment, row["exercise"], "released stub scores zero", ok,
+                                    f"{score:g}/{top:g} {row['status']}"))
+    graded = {r["exercise"] for r in report.rows if r["status"] != "manual"}
+    for ex in registry.by_assignment(assignment):
+        if ex.id not in graded:
+            findings.append(Finding(assignment, ex.id, "has a check cell in the notebook", False,
+                                    "the exercise is registered but no notebook grades it"))
+    return findings
+
+
+def _misconception_findings(assignment: str, seed: int = 7) -> list[Finding]:
+    findings = []
+    known = catalogue()
+    for ex in registry.by_assignment(assignment):
+        cases = ex.make_cases(seed)
+        for m in known.get(ex.function, []):
+            result = judge(ex, cases, run_locally(m.implementation, cases), seed=seed, figure=False)
+            named = result.misconception == m.name
+            ok = result.score < result.max_score
+            findings.append(Finding(
+                assignment, f"{ex.id}: {m.name}", "misconception loses points", ok,
+                f"{result.score:g}/{result.max_score:g}" + (", recognised by name" if named else
+                                                            f", reported as: {result.misconception}")))
+    return findings
+
+
+def validate(assignments=None, root: Path = COURSE_ROOT) -> list[Finding]:
+    """Validate ``assignments`` (all when none is named) and return every finding."""
+    chosen = list(assignments) if assignments else assignment_ids(root)
+    findings: list[Finding] = []
+    for assignment in chosen:
+        with tempfile.TemporaryDirectory(prefix=f"dyncourse-validate-{assignment}-") as tmp:
+            findings += _pipeline_findings(assignment, root, Path(tmp))
+        findings += _misconception_findings(assignment)
+    return findings
