@@ -137,7 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
 
     p = sub.add_parser("release", help="generate the student versions (nbgrader generate_assignment)",
-                       description="Release assignments into assignments/release/<assignment>/ (all when none is named).")
+                       description="Release assignments into assignments/release/<assignment>/ "
+                                   "(all when none is named).")
     p.add_argument("assignments", nargs="*", metavar="ASSIGNMENT")
     p.set_defaults(func=_cmd_release)
 

@@ -15,9 +15,10 @@ vertical and the normal force passes through O).  It divides by ``sin(phi)``: at
 undefined and the equations are singular there.  A run with non-zero angular momentum never reaches the
 bottom; a run with none (a plane swing) passes through it and must be done as a pendulum instead.
 
-The model assumes the particle presses on the bowl; :func:`bowl_normal_force` checks that (it must stay
-positive) and that the particle stays below the rim of a hemispherical bowl, ``phi < pi/2``, is left to
-the initial conditions.
+The model assumes that the particle presses on the bowl (:func:`bowl_normal_force` > 0) and, for a
+hemispherical bowl, that it stays below the rim (``phi < pi/2``); both depend on the initial conditions.
+The guide's marble *rolls*; a rolling solid ball also stores rotational energy (its translational inertia is
+effectively 7/5 of its mass), which this sliding model leaves out.
 """
 
 from __future__ import annotations

@@ -24,6 +24,7 @@ from .simulate import simulate
 from .validation import as_state, require_finite, require_nonnegative, require_params
 
 __all__ = [
+    "LAUNCH",
     "PROJECTILE",
     "drag_constant",
     "hits_ground",

@@ -80,6 +80,7 @@ class EulerAngleExplorer(ipw.VBox):
         ax.set(xlim=(-1.1, 1.1), ylim=(-1.1, 1.1), zlim=(-1.1, 1.1),
                xlabel="n1 (x)", ylabel="n2 (y)", zlabel="n3 (z)")
         ax.set_box_aspect((1, 1, 1))
+        ax.set(xticks=[-1, 0, 1], yticks=[-1, 0, 1], zticks=[-1, 0, 1])
         ax.view_init(elev=22, azim=35)
         self._axis_lines, self._axis_labels = [], []
         for k, (name, st) in enumerate(zip(FRAME_NAMES, FRAME_STYLE, strict=True)):

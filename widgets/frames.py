@@ -64,7 +64,7 @@ class FrameExplorer(ipw.VBox):
 
         self.figure = fig = ipympl_figure((5.6, 5.2))
         ax = self.ax = fig.add_subplot(projection="3d")
-        fig.subplots_adjust(left=0.0, right=1.0, bottom=0.02, top=0.95)
+        fig.subplots_adjust(left=0.0, right=0.97, bottom=0.02, top=0.9)
         ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)")
         ax.view_init(elev=24, azim=-58)
         (self._path_line,) = ax.plot([], [], [], color="0.55", lw=1.2)

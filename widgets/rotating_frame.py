@@ -61,7 +61,7 @@ def _slider(description, value, low, high, step, fmt_=".2f"):
 class RotatingFrameExplorer(ipw.VBox):
     """The explorer widget; see :func:`rotating_frame_explorer`.  ``table`` and ``hoop`` hold the models."""
 
-    def __init__(self, scene: str = "rotating table", Omega: float = 1.0, alpha: float = 0.0, r: float = 1.0,
+    def __init__(self, scene: str = "rotating table", Omega: float = 1.0, alpha: float = 0.3, r: float = 1.0,
                  v: float = 0.5, beta_deg: float = 30.0, m: float = 1.0, hoop_Omega: float = 6.0,
                  R: float = 0.5, theta_deg: float = 40.0, thetadot: float = 1.0, g: float = 9.81):
         if scene not in SCENES:
@@ -72,7 +72,7 @@ class RotatingFrameExplorer(ipw.VBox):
 
         # --- rotating table -------------------------------------------------------------------
         self.Omega = _slider("table rate Ω (rad/s)", Omega, -3.0, 3.0, 0.1)
-        self.alpha = _slider("table ang. accel. α (rad/s²)", alpha, -2.0, 2.0, 0.1)
+        self.alpha = _slider("table accel. α (rad/s²)", alpha, -2.0, 2.0, 0.1)
         self.r = _slider("track radius r (m)", r, 0.2, 1.5, 0.05)
         self.v = _slider("relative speed v (m/s)", v, -2.0, 2.0, 0.05)
         self.beta = _slider("place on track β (deg)", beta_deg, -180.0, 180.0, 1.0, ".0f")
@@ -89,7 +89,8 @@ class RotatingFrameExplorer(ipw.VBox):
         ax.add_patch(self._track)
         ax.plot([0, 1.6], [0, 0], color="#b08d57", lw=1)  # a line painted on the table (its b1 axis now)
         (self._mass,) = ax.plot([], [], "o", color="k", ms=9, zorder=5)
-        (self._omega_arc,) = ax.plot([], [], color="#8c564b", lw=1.5)
+        (self._omega_arc,) = ax.plot([], [], color="#8c564b", lw=1.5, marker="o", ms=3, markevery=[-1])
+        self._omega_label = ax.text(0.0, 0.42, "Ω", color="#8c564b", ha="center", fontsize=10)
         names = (*PART_NAMES, "total")
         self._quiver = ax.quiver(np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(5), angles="xy",
                                  scale_units="xy", scale=1.0, width=0.012,
@@ -136,8 +137,8 @@ class RotatingFrameExplorer(ipw.VBox):
                 ylabel="equilibrium angle θ (deg)", title="equilibria of the bead")
         axe.legend(loc="center right", fontsize=7)
         axe.grid(alpha=0.3)
-        hoop_controls = ipw.VBox([self.hoop_Omega, self.R, self.theta, self.thetadot, self.hoop_readout])
-        self.hoop_box = ipw.VBox([hoop_controls, fig.canvas])
+        hoop_controls = ipw.VBox([self.hoop_Omega, self.R, self.theta, self.thetadot])
+        self.hoop_box = ipw.VBox([ipw.HBox([hoop_controls, self.hoop_readout]), fig.canvas])
 
         self.message = MessageLine()
         self.table: TableSnapshot | None = None
@@ -189,13 +190,16 @@ class RotatingFrameExplorer(ipw.VBox):
         longest = max(float(np.linalg.norm(vec)) for vec in vectors)
         scale = ARROW_LENGTH * r / longest if longest > 0 else 0.0
         uv = np.array([vec[:2] for vec in vectors]) * scale
-        self._quiver.set_offsets(np.tile(p[:2], (5, 1)))
+        # Side by side across the track, so that parts along the same line do not hide each other.
+        shift = np.array([-1.5, -0.5, 0.5, 1.5, 0.0])[:, None] * 0.06 * r * snap.e_theta[:2]
+        self._quiver.set_offsets(p[:2] + shift)
         self._quiver.set_UVC(uv[:, 0], uv[:, 1])
         # A quarter-circle arrow-like arc showing the sense of the table's rotation.
         sense = 1.0 if snap.Omega >= 0 else -1.0
         arc = np.linspace(0.0, sense * 0.5 * math.pi, 30) + math.pi / 4
         self._omega_arc.set_data(0.35 * np.cos(arc), 0.35 * np.sin(arc))
         self._omega_arc.set_visible(snap.Omega != 0.0)
+        self._omega_label.set_visible(snap.Omega != 0.0)
         self._table_caption.set_text(f"longest arrow = {fmt(longest, 3)} m/s²".replace("&minus;", "-"))
         self.table_figure.canvas.draw_idle()
 
@@ -209,7 +213,10 @@ class RotatingFrameExplorer(ipw.VBox):
                 f"radial {fmt(reaction[0], 4, TINY)} N, tangential {fmt(reaction[1], 4, TINY)} N.")
         course = snap.course_reaction
         if course is not None:
-            text += (f" Guide 6.3 (constant Ω and v): &minus;m (v + Ω r)²/r = {fmt(course[0], 4)} N.")
+            text += f" Guide 6.3 (constant Ω and v): &minus;m (v + Ω r)²/r = {fmt(course[0], 4)} N."
+        else:
+            text += (" The guide's 6.3 assumes a constant Ω; with α &ne; 0 the track must also push "
+                     f"m α r = {fmt(snap.m * snap.alpha * snap.r, 4, TINY)} N along the track.")
         self.table_readout.value = (
             readout_table(["part", "", "radial (out)", "tangential (ccw)"], rows, "dc-parts-table")
             + f"<div style='font-size:13px;max-width:430px'>{text}</div>")
@@ -274,7 +281,7 @@ class RotatingFrameExplorer(ipw.VBox):
             self.message.show(snap.message, "info")
 
 
-def rotating_frame_explorer(scene: str = "rotating table", Omega: float = 1.0, alpha: float = 0.0,
+def rotating_frame_explorer(scene: str = "rotating table", Omega: float = 1.0, alpha: float = 0.3,
                             r: float = 1.0, v: float = 0.5, beta_deg: float = 30.0, m: float = 1.0,
                             hoop_Omega: float = 6.0, R: float = 0.5, theta_deg: float = 40.0,
                             thetadot: float = 1.0, g: float = 9.81) -> RotatingFrameExplorer:

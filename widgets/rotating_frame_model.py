@@ -170,7 +170,7 @@ def table_snapshot(Omega: float = 1.0, r: float = 1.0, v: float = 0.5, beta: flo
     components["total"] = (float(parts.total @ e_r), float(parts.total @ e_t))
     reaction = m * np.array([components["total"][0], components["total"][1], 0.0])
     message = ""
-    if Omega * r + v == 0.0:
+    if abs(Omega * r + v) <= 1e-12 * max(abs(Omega * r), abs(v), 1.0):
         message = ("The mass runs backwards exactly as fast as the table turns: it is at rest in the "
                    "inertial frame, and the Coriolis part cancels the other two.")
     return TableSnapshot(Omega=Omega, alpha=alpha, r=r, v=v, vdot=vdot, beta=beta, m=m, position=position,

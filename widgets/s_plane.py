@@ -79,11 +79,12 @@ class SPlane:
                                 default_size=11, align="middle")
         self._stable_label = bq.Label(scales=sc, colors=["#2e7d32"], default_size=12, interactions={},
                                       text=["stable: Re s < 0"], align="start")
-        axes = [
-            bq.Axis(scale=self.sx, label="σ = Re s [1/s]", grid_lines="none", num_ticks=6),
-            bq.Axis(scale=self.sy, label="ω = Im s [rad/s]", orientation="vertical", grid_lines="none",
-                    num_ticks=6, label_offset="40px"),
-        ]
+        # Explicit round tick values: bqplot's num_ticks spreads ticks evenly over the domain and rounds
+        # their labels, which then lie.
+        self._x_axis = bq.Axis(scale=self.sx, label="σ = Re s [1/s]", grid_lines="none")
+        self._y_axis = bq.Axis(scale=self.sy, label="ω = Im s [rad/s]", orientation="vertical",
+                               grid_lines="none", label_offset="40px")
+        axes = [self._x_axis, self._y_axis]
         self.figure = bq.Figure(
             marks=[self._shade, self._axes_lines, self._zeta, self._omega, self._labels, self._stable_label],
             axes=axes, title=title, animation_duration=0,
@@ -134,6 +135,10 @@ class SPlane:
         with self.sx.hold_sync(), self.sy.hold_sync():
             self.sx.min, self.sx.max = x0, x1
             self.sy.min, self.sy.max = y0, y1
+        step = float(nice_steps(radius, 3)[0])
+        ticks = step * np.arange(math.ceil(x0 / step), math.floor(x1 / step) + 1)
+        self._x_axis.tick_values = ticks
+        self._y_axis.tick_values = step * np.arange(math.ceil(y0 / step), math.floor(y1 / step) + 1)
         with self._shade.hold_sync():
             self._shade.x, self._shade.y = [x0, 0.0, 0.0, x0], [y0, y0, y1, y1]
         with self._axes_lines.hold_sync():
