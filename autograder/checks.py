@@ -84,9 +84,18 @@ class CheckResult:
 
 
 def case_spec(value):
-    """JSON form of an argument: arrays, dicts and tuples tagged so they are rebuilt exactly."""
+    """JSON form of an argument: arrays, dicts and tuples tagged so they are rebuilt exactly.
+
+    Complex numbers (poles) travel as ``{"complex": [re, im]}`` and complex arrays as
+    ``{"carray": [[re, im], ...], "shape": [...]}``: JSON has no complex type.
+    """
     if isinstance(value, np.ndarray):
+        if np.iscomplexobj(value):
+            arr = value.astype(complex)
+            return {"carray": [[z.real, z.imag] for z in arr.ravel().tolist()], "shape": list(arr.shape)}
         return {"array": value.astype(float).tolist()}
+    if isinstance(value, complex | np.complexfloating):
+        return {"complex": [float(value.real), float(value.imag)]}
     if isinstance(value, dict):
         return {"dict": {str(k): case_spec(v) for k, v in value.items()}}
     if isinstance(value, tuple):

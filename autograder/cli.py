@@ -14,10 +14,21 @@ from pathlib import Path
 __all__ = ["main"]
 
 
+def _course_root(args) -> Path:
+    from .nbgrader_course import COURSE_ROOT
+
+    return Path(args.course).resolve() if getattr(args, "course", None) else COURSE_ROOT
+
+
+def _add_course_option(p) -> None:
+    p.add_argument("--course", default=None, metavar="DIR",
+                   help="nbgrader course root holding source/<assignment>/ (default: the project's assignments/)")
+
+
 def _cmd_release(args) -> int:
     from .release import release
 
-    for folder in release(args.assignments):
+    for folder in release(args.assignments, root=_course_root(args)):
         print(f"released {folder.name} -> {folder}")
     return 0
 
@@ -25,7 +36,7 @@ def _cmd_release(args) -> int:
 def _cmd_validate(args) -> int:
     from .validate import validate
 
-    findings = validate(args.assignments)
+    findings = validate(args.assignments, root=_course_root(args))
     bad = [f for f in findings if not f.ok]
     current = None
     for f in findings:
@@ -57,8 +68,8 @@ def _cmd_grade(args) -> int:
         limits = {"total_seconds": args.timeout}
     try:
         report = grade_assignment(args.assignment, Path(args.submissions), Path(args.out), workers=args.workers,
-                                  db_url=args.db, feedback=not args.no_feedback, wait=args.wait,
-                                  limits=limits, progress=None if args.quiet else _progress)
+                                  source_root=_course_root(args), db_url=args.db, feedback=not args.no_feedback,
+                                  wait=args.wait, limits=limits, progress=None if args.quiet else _progress)
     except GraderBusy as exc:
         print(f"dyncourse grade: {exc}", file=sys.stderr)
         return 3
@@ -140,6 +151,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Release assignments into assignments/release/<assignment>/ "
                                    "(all when none is named).")
     p.add_argument("assignments", nargs="*", metavar="ASSIGNMENT")
+    _add_course_option(p)
     p.set_defaults(func=_cmd_release)
 
     p = sub.add_parser("validate", help="check that solutions, stubs and misconceptions grade as intended",
@@ -147,6 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "zero, every catalogued misconception loses points.")
     p.add_argument("assignments", nargs="*", metavar="ASSIGNMENT")
     p.add_argument("-v", "--verbose", action="store_true", help="list every expectation, not only failures")
+    _add_course_option(p)
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("grade", help="grade a folder of submissions, sealed and in parallel",
@@ -161,6 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--wait", action="store_true", help="wait for another grader on OUT instead of refusing")
     p.add_argument("--timeout", type=float, default=None, metavar="S", help="wall-clock limit per notebook run")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    _add_course_option(p)
     p.set_defaults(func=_cmd_grade)
 
     p = sub.add_parser("feedback", help="(re)write feedback HTML from the gradebook",

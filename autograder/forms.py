@@ -126,6 +126,19 @@ def _complex_array(tree, what: str) -> np.ndarray:
     raise FormError(f"{what}: expected numbers, got {describe_tree(tree)}")
 
 
+def _coefficient_list(items, what: str) -> np.ndarray:
+    """Polynomial coefficients of an encoded transfer function: plain numbers (or value trees)."""
+    if not isinstance(items, list):
+        raise FormError(f"{what}: unreadable transfer function coefficients")
+    out = []
+    for c in items:
+        if isinstance(c, int | float) and not isinstance(c, bool):
+            out.append(float(c))
+        else:
+            out.append(float(_real_array(c, what)))  # a value tree of one number
+    return np.array(out, dtype=np.float64)
+
+
 def _require_finite(arr: np.ndarray, what: str, names=None) -> None:
     bad = ~np.isfinite(arr)
     if bad.any():
@@ -364,8 +377,8 @@ class TransferFunction(Form):
     def read(self, tree, what="the result"):
         if not (isinstance(tree, dict) and "tf" in tree):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
-        num = _real_array(tree["tf"].get("num", []), what).ravel()
-        den = _real_array(tree["tf"].get("den", []), what).ravel()
+        num = _coefficient_list(tree["tf"].get("num", []), what)
+        den = _coefficient_list(tree["tf"].get("den", []), what)
         _require_finite(num, what)
         _require_finite(den, what)
         if den.size == 0 or not np.any(den):

@@ -183,8 +183,11 @@ def _short(value) -> str:
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k}: {_short(v)}" for k, v in value.items()) + "}"
     if isinstance(value, np.ndarray | list | tuple):
-        arr = np.asarray(value, dtype=float)
+        arr = np.asarray(value)
+        arr = arr.astype(complex) if np.iscomplexobj(arr) else arr.astype(float)
         return np.array2string(arr, precision=4, separator=", ", threshold=12)
+    if isinstance(value, complex | np.complexfloating):
+        return f"{value.real:.6g}{value.imag:+.6g}j"
     if isinstance(value, float | int | np.floating):
         return f"{float(value):.6g}"
     return repr(value)

@@ -133,14 +133,19 @@ def build_samples(source_nb, released_nb, index: int) -> dict[str, str]:
     return out
 
 
-def write_samples(root: Path = COURSE_ROOT, release_root: Path | None = None) -> list[Path]:
-    """Rewrite ``root/samples`` from the source and released notebooks (releasing first if needed)."""
-    release_root = Path(release_root or root / "release")
-    if not release_root.is_dir():
+def write_samples(root: Path = COURSE_ROOT, release_root: Path | None = None,
+                  dest: Path | None = None) -> list[Path]:
+    """Rewrite ``dest`` (default ``root/samples``) from the source and released notebooks.
+
+    Releases first when ``release_root`` (default ``root/release``) lacks an assignment.
+    """
+    release_root = Path(release_root or Path(root) / "release")
+    missing = [a for a in assignment_ids(root) if not (release_root / a).is_dir()]
+    if missing:
         from .release import release
 
-        release(root=root)
-    samples = Path(root) / "samples"
+        release(missing, root=root)
+    samples = Path(dest or Path(root) / "samples")
     if samples.exists():
         shutil.rmtree(samples)
     written = []

@@ -92,11 +92,20 @@ def encode(value, _depth=0):
 
 
 def decode_arg(spec):
-    """Build a fresh argument from its JSON form: ``{"array": [...]}`` -> ndarray, others as is."""
+    """Build a fresh argument from its JSON form: ``{"array": [...]}`` -> ndarray (``"carray"`` complex),
+    ``{"complex": [re, im]}`` -> complex, others as is."""
     if isinstance(spec, dict) and "array" in spec:
         import numpy
 
         return numpy.array(spec["array"], dtype=float)
+    if isinstance(spec, dict) and "carray" in spec:
+        import numpy
+
+        pairs = numpy.array(spec["carray"], dtype=float).reshape(-1, 2)
+        return (pairs[:, 0] + 1j * pairs[:, 1]).reshape(spec["shape"])
+    if isinstance(spec, dict) and "complex" in spec:
+        re, im = spec["complex"]
+        return complex(float(re), float(im))
     if isinstance(spec, dict) and "dict" in spec:
         return {k: decode_arg(v) for k, v in spec["dict"].items()}
     if isinstance(spec, dict) and "tuple" in spec:

@@ -36,7 +36,7 @@ def _seconds(fn) -> float:
     return time.process_time() - start
 
 
-def overhead(p, rtol=1e-10, atol=1e-12, repeats=7) -> tuple[float, float]:
+def overhead(p, rtol=1e-10, atol=1e-12, repeats=9) -> tuple[float, float]:
     """Best CPU times of ``simulate`` and of bare ``solve_ivp``, runs interleaved so load hits both alike."""
 
     def bare():
@@ -46,8 +46,15 @@ def overhead(p, rtol=1e-10, atol=1e-12, repeats=7) -> tuple[float, float]:
         simulate(top_rhs, T_SPAN, GYROSCOPE_Z0, p, method="DOP853", rtol=rtol, atol=atol)
 
     bare()  # warm caches before timing either
-    times = np.array([(_seconds(wrapped), _seconds(bare)) for _ in range(repeats)])
-    return float(times[:, 0].min()), float(times[:, 1].min())
+    wrapped_times, bare_times = [], []
+    for k in range(repeats):  # alternate which goes first, so neither always runs on a warmer cache
+        if k % 2:
+            bare_times.append(_seconds(bare))
+            wrapped_times.append(_seconds(wrapped))
+        else:
+            wrapped_times.append(_seconds(wrapped))
+            bare_times.append(_seconds(bare))
+    return min(wrapped_times), min(bare_times)
 
 
 def drift(res, p) -> float:
@@ -70,7 +77,7 @@ def main() -> int:
     p = HEAVY_TOP.defaults()
     t_sim, t_bare = overhead(p)
     ratio = t_sim / t_bare
-    print("Heavy top (guide's gyroscope), 0-30 s, DOP853, rtol=1e-10, atol=1e-12, best of 7")
+    print("Heavy top (guide's gyroscope), 0-30 s, DOP853, rtol=1e-10, atol=1e-12, best of 9")
     print(f"  {'simulate':<12}{t_sim * 1e3:9.1f} ms")
     print(f"  {'solve_ivp':<12}{t_bare * 1e3:9.1f} ms")
     print(f"  {'ratio':<12}{ratio:9.3f}   (goal < {GOAL_RATIO})")

@@ -39,10 +39,11 @@ Because the top is symmetric, its inertia about the pivot is ``diag(I1, I1, I3)`
     I3 w3' = 0
     phidot = w2 / sin(theta),  thetadot = w1,  psidot = w3 - w2 cot(theta)
 
-The ``cot(theta)`` terms are what the frame's own rate ``Omega_3 = w2 cot(theta)`` (not ``w3``) puts into
-``Omega x H``; the body-frame Euler equations, which assume the frame turns with ``omega``, leave them out.
+The ``cot(theta)`` terms are what the frame's own rate ``Omega_3 = w2 cot(theta)`` puts into ``Omega x H``.
+The body-frame Euler equations assume the frame turns with the body, at ``omega``, and so put ``w3`` where
+``w2 cot(theta)`` belongs: ``I1 w2 w3`` for ``I1 w2^2 cot(theta)`` and ``-I1 w3 w1`` for ``-I1 w1 w2 cot(theta)``.
 
-Integrals of the motion: the energy ``E = I1 (w1^2 + w2^2) / 2 + I3 w3^2 / 2 + m g l cos(theta)``, the
+Integrals of the motion: the energy ``I1 (w1^2 + w2^2) / 2 + I3 w3^2 / 2 + m g l cos(theta)``, the
 angular momentum about the vertical ``H_z = I1 w2 sin(theta) + I3 w3 cos(theta)`` (gravity has no moment
 about ``n3``) and about the symmetry axis ``H_3 = I3 w3``.  With ``u = cos(theta)`` they leave one
 equation, ``udot^2 = f(u)`` with ``f`` a cubic (see :func:`nutation_bounds`): ``theta`` nods between two

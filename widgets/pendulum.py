@@ -38,8 +38,8 @@ BLUE, ORANGE, GREY, RED = "#1f77b4", "#ff7f0e", "#999999", "#d62728"
 
 
 def _figure(marks, x_scale, y_scale, x_label, y_label, title, width="370px"):
-    axes = [bq.Axis(scale=x_scale, label=x_label, num_ticks=5, tick_format=".3~g"),
-            bq.Axis(scale=y_scale, label=y_label, orientation="vertical", num_ticks=5, tick_format=".3~g",
+    axes = [bq.Axis(scale=x_scale, label=x_label, side="bottom", num_ticks=5, tick_format=".3~g"),
+            bq.Axis(scale=y_scale, label=y_label, side="left", num_ticks=5, tick_format=".3~g",
                     label_offset="36px")]
     return bq.Figure(marks=marks, axes=axes, title=title, animation_duration=0,
                      fig_margin={"top": 36, "bottom": 44, "left": 56, "right": 12},

@@ -109,10 +109,11 @@ class PoleZeroPlotter(W.VBox):
             layout=W.Layout(width="480px", height=f"{size // 2 + 10}px"),
         )
         fx, fy = bq.LogScale(), bq.LinearScale()
+        self._omega_axis = bq.Axis(scale=fx, label="ω [rad/s]", tick_format="g")
         self.magnitude_line = bq.Lines(scales={"x": fx, "y": fy}, colors=["#6a1b9a"], stroke_width=2)
         self.frequency_figure = bq.Figure(
             marks=[self.magnitude_line],
-            axes=[bq.Axis(scale=fx, label="ω [rad/s]"),
+            axes=[self._omega_axis,
                   bq.Axis(scale=fy, orientation="vertical", label="|G(iω)| [dB]", label_offset="45px")],
             title="frequency response magnitude", animation_duration=0,
             fig_margin={"top": 35, "bottom": 45, "left": 65, "right": 15},
@@ -128,7 +129,7 @@ class PoleZeroPlotter(W.VBox):
                                     style={"button_width": "90px"})
         self.mode.observe(self._on_mode, names="value")
         self.kind = W.ToggleButtons(options=["impulse", "step"], value=response, description="response:",
-                                    style={"button_width": "70px"})
+                                    style={"button_width": "80px"})
         self.kind.observe(lambda _: self._refresh(final=False), names="value")
         self.num_text = W.Text(description="num:", layout=W.Layout(width="220px"))
         self.den_text = W.Text(description="den:", layout=W.Layout(width="220px"))
@@ -275,6 +276,8 @@ class PoleZeroPlotter(W.VBox):
         title = "impulse response g(t)" if self.kind.value == "impulse" else "unit-step response"
         self.response_figure.title = title
         self.response_axis.label = "g(t) [1/s]" if self.kind.value == "impulse" else "y(t)"
+        decades = np.arange(np.ceil(np.log10(r.omega[0]) - 1e-9), np.floor(np.log10(r.omega[-1]) + 1e-9) + 1)
+        self._omega_axis.tick_values = 10.0 ** decades
         with self.magnitude_line.hold_sync():
             self.magnitude_line.x, self.magnitude_line.y = r.omega, np.clip(r.magnitude_db, -300.0, 300.0)
         self.readout.value = self._readout_html(r)

@@ -71,7 +71,7 @@ class ProjectileExplorer(ipw.VBox):
         (self._w,) = ax.plot([], [], color="C3", label="dissipated by drag")
         (self._balance,) = ax.plot([], [], ":", color="k", label="total + dissipated")
         ax.set(xlabel="t (s)", ylabel="energy (J)", title="energy")
-        ax.legend(loc="center right", fontsize=8)
+        ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
 
         self.scene: ProjectileScene | None = None

@@ -13,7 +13,7 @@ Two scenes, switched with the buttons at the top:
   critical speed sqrt(g/R) where the bottom stops being stable.
 
 View technology: **ipympl**.  The hoop needs a 3-D view (bqplot has none) and one technology for both
-scenes keeps the widget light; the arrows are a quiver and 3-D lines made once and moved in place,
+scenes keeps the widget light; the arrows are quivers and 3-D lines made once and moved in place,
 the canvases repaint lazily and slider streams are throttled.  The numbers come from
 :mod:`widgets.rotating_frame_model`.
 """
@@ -47,7 +47,8 @@ PART_COLORS = {"relative": "#2ca02c", "Coriolis": "#d62728", "centripetal": "#1f
 FORMULAS = {"relative": "a<sub>rel</sub>", "Coriolis": "2 &omega; &times; v<sub>rel</sub>",
             "centripetal": "&omega; &times; (&omega; &times; r)", "Euler": "&alpha; &times; r",
             "total": "a (absolute)"}
-ARROW_LENGTH = 0.8  # fraction of the track or hoop radius drawn for the longest arrow
+ARROW_LENGTH = 0.8  # fraction of the hoop radius drawn for the longest arrow
+TABLE_ARROW = 0.95  # the same for the track radius
 TINY = 1e-12
 SCENES = ("rotating table", "bead on hoop")
 
@@ -88,19 +89,24 @@ class RotatingFrameExplorer(ipw.VBox):
         self._track = Circle((0, 0), 1.0, fill=False, color="0.4", lw=1.5, ls="--")
         ax.add_patch(self._track)
         ax.plot([0, 1.6], [0, 0], color="#b08d57", lw=1)  # a line painted on the table (its b1 axis now)
-        (self._mass,) = ax.plot([], [], "o", color="k", ms=9, zorder=5)
+        (self._mass,) = ax.plot([], [], "o", color="k", ms=7, zorder=5)
         (self._omega_arc,) = ax.plot([], [], color="#8c564b", lw=1.5, marker="o", ms=3, markevery=[-1])
         self._omega_label = ax.text(0.0, 0.42, "Ω", color="#8c564b", ha="center", fontsize=10)
         names = (*PART_NAMES, "total")
-        self._quiver = ax.quiver(np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(5), angles="xy",
-                                 scale_units="xy", scale=1.0, width=0.012,
-                                 color=[PART_COLORS[n] for n in names], zorder=4)
+        # The total underneath, wide and pale; the four parts on top of it, side by side.
+        self._total_quiver = ax.quiver([0.0], [0.0], [0.0], [0.0], angles="xy", scale_units="xy", scale=1.0,
+                                       width=0.03, color="black", alpha=0.35, zorder=3)
+        self._quiver = ax.quiver(np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4), angles="xy",
+                                 scale_units="xy", scale=1.0, width=0.011,
+                                 color=[PART_COLORS[n] for n in PART_NAMES], zorder=4)
         for n in names:
-            ax.plot([], [], color=PART_COLORS[n], lw=3, label=n)
+            ax.plot([], [], color=PART_COLORS[n], lw=3, label=n if n != "total" else "total (pale)",
+                    alpha=0.35 if n == "total" else 1.0)
         ax.legend(loc="lower left", fontsize=8, ncol=2)
         self._table_caption = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=8)
         table_controls = ipw.VBox([self.Omega, self.alpha, self.r, self.v, self.beta, self.table_readout])
         self.table_box = ipw.HBox([table_controls, fig.canvas])
+        self.table_box.add_class("dc-table-scene")
 
         # --- bead on a spinning hoop ------------------------------------------------------------
         self.hoop_Omega = _slider("hoop spin Ω (rad/s)", hoop_Omega, 0.0, 15.0, 0.1)
@@ -109,9 +115,9 @@ class RotatingFrameExplorer(ipw.VBox):
         self.thetadot = _slider("bead rate dθ/dt (rad/s)", thetadot, -10.0, 10.0, 0.1)
         self.hoop_readout = ipw.HTML()
         self.hoop_readout.add_class("dc-hoop-readout")
-        self.hoop_figure = fig = ipympl_figure((9.6, 4.4))
+        self.hoop_figure = fig = ipympl_figure((10.5, 4.6))
         ax3 = self.hoop_ax = fig.add_subplot(1, 2, 1, projection="3d")
-        fig.subplots_adjust(left=0.0, right=0.98, bottom=0.12, top=0.9, wspace=0.12)
+        fig.subplots_adjust(left=0.0, right=0.98, bottom=0.12, top=0.92, wspace=0.08)
         ax3.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)")
         ax3.view_init(elev=18, azim=-62)
         ax3.set_box_aspect((1, 1, 1))
@@ -139,6 +145,7 @@ class RotatingFrameExplorer(ipw.VBox):
         axe.grid(alpha=0.3)
         hoop_controls = ipw.VBox([self.hoop_Omega, self.R, self.theta, self.thetadot])
         self.hoop_box = ipw.VBox([ipw.HBox([hoop_controls, self.hoop_readout]), fig.canvas])
+        self.hoop_box.add_class("dc-hoop-scene")
 
         self.message = MessageLine()
         self.table: TableSnapshot | None = None
@@ -188,19 +195,21 @@ class RotatingFrameExplorer(ipw.VBox):
         self._mass.set_data([p[0]], [p[1]])
         vectors = [vec for _, vec in snap.parts.items()] + [snap.parts.total]
         longest = max(float(np.linalg.norm(vec)) for vec in vectors)
-        scale = ARROW_LENGTH * r / longest if longest > 0 else 0.0
+        scale = TABLE_ARROW * r / longest if longest > 0 else 0.0
         uv = np.array([vec[:2] for vec in vectors]) * scale
         # Side by side across the track, so that parts along the same line do not hide each other.
-        shift = np.array([-1.5, -0.5, 0.5, 1.5, 0.0])[:, None] * 0.06 * r * snap.e_theta[:2]
+        shift = np.array([-1.5, -0.5, 0.5, 1.5])[:, None] * 0.1 * r * snap.e_theta[:2]
         self._quiver.set_offsets(p[:2] + shift)
-        self._quiver.set_UVC(uv[:, 0], uv[:, 1])
+        self._quiver.set_UVC(uv[:4, 0], uv[:4, 1])
+        self._total_quiver.set_offsets(p[None, :2])
+        self._total_quiver.set_UVC(uv[4:, 0], uv[4:, 1])
         # A quarter-circle arrow-like arc showing the sense of the table's rotation.
         sense = 1.0 if snap.Omega >= 0 else -1.0
         arc = np.linspace(0.0, sense * 0.5 * math.pi, 30) + math.pi / 4
         self._omega_arc.set_data(0.35 * np.cos(arc), 0.35 * np.sin(arc))
         self._omega_arc.set_visible(snap.Omega != 0.0)
         self._omega_label.set_visible(snap.Omega != 0.0)
-        self._table_caption.set_text(f"longest arrow = {fmt(longest, 3)} m/s²".replace("&minus;", "-"))
+        self._table_caption.set_text(f"arrow scale: the longest is {longest:.3g} m/s²")
         self.table_figure.canvas.draw_idle()
 
         rows = []

@@ -184,15 +184,25 @@ def critical_speed(g: float, R: float) -> float:
 
 
 def equilibrium_curve(g: float, R: float, Omega_max: float, n: int = 300) -> tuple[np.ndarray, np.ndarray]:
-    """The off-axis equilibrium ``theta_eq = arccos(g / (R Omega^2))`` (rad) on ``[0, Omega_max]``.
+    """The off-axis equilibrium ``theta_eq = arccos(g / (R Omega^2))`` (rad) for Omega in ``[0, Omega_max]``.
+
+    Returns the spin rates (``n`` evenly spaced, plus extra points just above the critical speed)
+    and the angles.
 
     Below the critical speed there is no such equilibrium and ``theta_eq`` is ``nan`` there (so a
     plotted line simply stops).  The curve starts at 0 at the critical speed and tends to 90 degrees.
     """
-    Omega = np.linspace(0.0, require_positive("Omega_max", Omega_max), n)
+    Omega_max = require_positive("Omega_max", Omega_max)
+    g_R = require_nonnegative("g", g) / require_positive("R", R)
+    # The branch rises like a square root from the critical speed: sample it densely there, and at
+    # the critical speed itself, where it starts from zero.
+    crit = math.sqrt(g_R)
+    near = crit * (1.0 + np.geomspace(1e-6, 1.0, 60))
+    Omega = np.union1d(np.linspace(0.0, Omega_max, n), np.append(near[near <= Omega_max], crit))
+    Omega = Omega[Omega <= Omega_max]
     with np.errstate(divide="ignore"):
-        c = (require_nonnegative("g", g) / require_positive("R", R)) / Omega**2
-    theta = np.where(c <= 1.0, np.arccos(np.clip(c, -1.0, 1.0)), np.nan)
+        c = g_R / Omega**2
+    theta = np.where(c <= 1.0 + 1e-12, np.arccos(np.clip(c, -1.0, 1.0)), np.nan)  # rounding at crit
     return Omega, theta
 
 

@@ -22,12 +22,15 @@ __all__ = ["SPlane", "nice_radius"]
 GUIDE_COLOUR = "#b0b0b0"
 STABLE_FILL = "#e6f4ea"
 
-# Marks other than the scatter points must not catch clicks, or "click to add" would only work outside
+# Lines and labels must not catch clicks, or "click to add" would only work outside
 # the shaded half-plane.  bqplot has no per-mark switch for that, hence a rule scoped to our figures.
 _CSS = """
 <style>
-.dyncourse-splane .mark:not(.scatter) , .dyncourse-splane .mark:not(.scatter) * { pointer-events: none; }
+.dyncourse-splane g.curve, .dyncourse-splane g.curve *, .dyncourse-splane .object_grp text {
+  pointer-events: none;
+}
 .dyncourse-splane .plotarea_background { cursor: crosshair; }
+.dyncourse-splane path.dot { cursor: grab; }
 </style>
 """
 

@@ -17,8 +17,8 @@ def _rates(theta, w1, w2, w3):
 
 
 @misconception("top_rhs", "the guide's gyroscope program: body-frame Euler equations used in the "
-               "axis-following frame (the w2^2 cot(theta) and -w1 w2 cot(theta) terms are lost) and gravity "
-               "with the sign of a hanging top", errata="heavy_top:1")
+               "axis-following frame (w2 w3 and -w3 w1 where w2^2 cot(theta) and -w1 w2 cot(theta) belong) "
+               "and gravity with the sign of a hanging top", errata="heavy_top:1")
 def top_rhs_seed_program(t, z, p):
     _, theta, _, w1, w2, w3 = z
     I1, I3 = p["I1"], p["I3"]
@@ -30,8 +30,8 @@ def top_rhs_seed_program(t, z, p):
 
 
 @misconception("top_rhs", "the body-frame Euler equations used in the frame that does not spin: that "
-               "frame turns at (w1, w2, w2 cot(theta)), not (w1, w2, w3), so the w2^2 cot(theta) and "
-               "-w1 w2 cot(theta) terms are missing", errata="heavy_top:1")
+               "frame turns at (w1, w2, w2 cot(theta)), not (w1, w2, w3), so w2^2 cot(theta) and "
+               "-w1 w2 cot(theta) appear as w2 w3 and -w3 w1", errata="heavy_top:1")
 def top_rhs_body_frame_equations(t, z, p):
     _, theta, _, w1, w2, w3 = z
     I1, I3 = p["I1"], p["I3"]

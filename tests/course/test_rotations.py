@@ -122,7 +122,7 @@ SEED_R321_INVERSE = [
     [("cs", "css"), ("cc", "sss"), ("cs",)],
     [("ccs", "ss"), ("css", "cs"), ("cc",)],
 ]
-# Guide 2.2.1, "R313^-1": entries (0, 1) and (1, 1) show a '+'.
+# Guide 2.2.1, "R313^-1": the entries in row 1, column 2 and row 2, column 2 show a '+'.
 SEED_R313_INVERSE = [
     [("cc", "css"), ("ccs", "cs"), ("ss",)],
     [("ccs", "cs"), ("ccs", "ss"), ("cs",)],
@@ -148,7 +148,7 @@ def test_seed_R313_inverse_is_R313_with_one_wrong_entry():
     # A '+' cannot show in an entry whose terms are all negative: R313 fits, its transpose does not.
     assert not any(_all_negative(M[i, j]) for i, j in SEED_R313_PLUS)
     assert any(_all_negative(M.T[i, j]) for i, j in SEED_R313_PLUS)
-    # Entry (2, 2) must be -sin sin + cos cos cos; the printed sin-sin + cos-cos-sin fits no entry at all.
+    # Row 2, column 2 must be -sin sin + cos cos cos; the printed sin-sin + cos-cos-sin fits no entry at all.
     assert _term_pattern(M[1, 1]) == ("ccc", "ss")
     printed = tuple(sorted(SEED_R313_INVERSE[1][1]))
     assert all(_term_pattern(M[i, j]) != printed for i in range(3) for j in range(3))

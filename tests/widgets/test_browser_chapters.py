@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 
 def _text(page, css: str) -> str:
@@ -60,13 +60,16 @@ def _wait_canvas_drawn(page, root: str, timeout: float = 20.0) -> bytes:
 
 
 def _wait_canvas_change(page, root: str, before: bytes, timeout: float = 20.0) -> bytes:
+    """Wait until the figure differs from ``before`` and then holds still (throttled updates settle)."""
     deadline = time.monotonic() + timeout
+    last = before
     while time.monotonic() < deadline:
         now = _canvas(page, root).screenshot()
-        if now != before:
+        if now != before and now == last:
             return now
-        time.sleep(0.25)
-    raise AssertionError(f"the figure in {root} did not change within {timeout} s")
+        last = now
+        time.sleep(0.3)
+    raise AssertionError(f"the figure in {root} did not change and settle within {timeout} s")
 
 
 def test_pendulum_explorer(open_widget_notebook):
@@ -142,7 +145,7 @@ def test_rotating_frame_explorer(open_widget_notebook):
     page = open_widget_notebook("rotating", ["from widgets import rotating_frame_explorer",
                                              "w = rotating_frame_explorer()\nw"],
                                 wait_for=".dc-table-readout")
-    root = ".dc-rotating-explorer"
+    root = ".dc-table-scene"
     pixels = _wait_canvas_drawn(page, root)
     page.shot("rotating-table-initial")
     before = _text(page, ".dc-table-readout")
@@ -156,8 +159,12 @@ def test_rotating_frame_explorer(open_widget_notebook):
     page.get_by_role("button", name="bead on hoop").focus()
     page.keyboard.press("Enter")
     page.locator(".dc-hoop-readout").first.wait_for(state="visible", timeout=20_000)
+    hoop_pixels = _wait_canvas_drawn(page, ".dc-hoop-scene")
     hoop_before = _text(page, ".dc-hoop-readout")
+    assert "4.429 rad/s" in hoop_before  # critical speed sqrt(9.81 / 0.5)
     _press(page, "hoop spin", times=3)
-    _wait_text_change(page, ".dc-hoop-readout", hoop_before)
+    _wait_text_contains(page, ".dc-hoop-readout", "60.4°")  # Omega 6.3: arccos(9.81 / (0.5 * 6.3^2))
+    _wait_canvas_change(page, ".dc-hoop-scene", hoop_pixels)
+    _canvas(page, ".dc-hoop-scene").scroll_into_view_if_needed()
     page.shot("rotating-hoop-after-key")
     assert page.console_errors == []

@@ -1,0 +1,173 @@
+"""Exercises of 07-harmonic-response: the mass-spring-damper, its damping cases and its harmonic response."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from course.vibration import MCK
+
+from ..forms import Real, Text, Tuple, Vector
+from .builders import function_exercise, rhs_exercise
+
+A = "07-harmonic-response"
+GUIDE = {"m": 1.0, "c": 0.4, "k": 4.0, "F0": 1.0, "omega": 1.5}
+TYPES = ("undamped", "underdamped", "critically damped", "overdamped")
+
+
+def _mk(rng) -> tuple[float, float]:
+    m, k = MCK.parameter("m"), MCK.parameter("k")
+    return float(rng.uniform(m.low, m.high)), float(rng.uniform(k.low, k.high))
+
+
+def _damped_system(rng) -> tuple[float, float, float]:
+    """``(m, c, k)`` of every damping class: undamped, under-, critically (exactly) and overdamped.
+
+    ``c`` is drawn through ``zeta`` so that every class turns up; uniform ``c`` would give almost
+    no undamped or critical systems.  The critical ``c = 2 sqrt(k m)`` is the textbook expression
+    itself, so a correct ``zeta`` is 1 to the last bit or two.
+    """
+    m, k = _mk(rng)
+    u = rng.random()
+    if u < 0.1:
+        zeta = 0.0
+    elif u < 0.55:
+        zeta = float(rng.uniform(0.02, 0.95))
+    elif u < 0.7:
+        zeta = 1.0
+    else:
+        zeta = float(rng.uniform(1.05, 4.0))
+    c = 2.0 * math.sqrt(k * m) if zeta == 1.0 else zeta * 2.0 * math.sqrt(k * m)
+    return m, c, k
+
+
+def _free_args(rng):
+    m, c, k = _damped_system(rng)
+    wn = math.sqrt(k / m)
+    t = np.linspace(0.0, float(rng.uniform(2.0, 5.0)) * 2.0 * math.pi / wn, 25)
+    return t, float(rng.uniform(-1.0, 1.0)), float(rng.uniform(-wn, wn)), m, c, k
+
+
+def _steady_args(rng):
+    m, k = _mk(rng)
+    wn = math.sqrt(k / m)
+    c = float(rng.uniform(0.02, 1.5)) * 2.0 * math.sqrt(k * m)  # zeta from 0.02 to 1.5
+    return m, c, k, float(rng.uniform(0.1, 10.0)), float(rng.uniform(0.0, 3.0)) * wn
+
+
+def _times(t_end: float, n: int = 25) -> np.ndarray:
+    return np.linspace(0.0, t_end, n)
+
+
+EXERCISES = [
+    rhs_exercise(
+        function="mck_rhs",
+        assignment=A,
+        reference="course.vibration:mck_rhs",
+        model=MCK,
+        points=3,
+        description="derivative of [x, v] for the forced mass-spring-damper m x'' + c x' + k x = F0 cos(omega t)",
+        edge=[
+            (0.0, [0.0, 0.0], GUIDE, "at rest at t = 0: only the force F0 acts"),
+            (1.3, [0.5, 0.0], {**GUIDE, "F0": 0.0}, "unforced, displaced, at rest: only the spring acts"),
+            (0.7, [0.0, 2.0], {**GUIDE, "F0": 0.0}, "unforced, at equilibrium, moving: only the damper"),
+            (2.0, [-0.3, 1.0], {**GUIDE, "c": 0.0}, "undamped, forced"),
+            (4.0, [0.2, -0.5], {"m": 2.5, "c": 1.0, "k": 10.0, "F0": 3.0, "omega": 2.0}, "m not 1"),
+        ],
+        t_end=3.0,
+    ),
+    function_exercise(
+        function="natural_frequency",
+        assignment=A,
+        signature="natural_frequency(m, k)",
+        reference="course.vibration:natural_frequency",
+        form=Real(rtol=1e-9, atol=1e-12),
+        points=1,
+        description="undamped natural frequency omega_n in rad/s",
+        sample=_mk,
+        edge=[
+            ((1.0, 4.0), "m = 1 kg, k = 4 N/m: omega_n = 2 rad/s"),
+            ((2.0, 2.0), "m = k: omega_n = 1 rad/s"),
+            ((9.0, 1.0), "heavy and soft: omega_n = 1/3 rad/s"),
+        ],
+    ),
+    function_exercise(
+        function="damping_ratio",
+        assignment=A,
+        signature="damping_ratio(m, c, k)",
+        reference="course.vibration:damping_ratio",
+        form=Real(rtol=1e-9, atol=1e-12),
+        points=1,
+        description="damping ratio zeta = c / (2 sqrt(k m))",
+        sample=_damped_system,
+        edge=[
+            ((1.0, 0.0, 4.0), "no damper: zeta = 0"),
+            ((1.0, 4.0, 4.0), "c = 2 sqrt(k m): zeta = 1"),
+            ((1.0, 0.4, 4.0), "the chapter's example: zeta = 0.1"),
+            ((4.0, 1.0, 1.0), "m not 1: zeta = 0.25"),
+        ],
+    ),
+    function_exercise(
+        function="damping_type",
+        assignment=A,
+        signature="damping_type(m, c, k)",
+        reference="course.vibration:damping_type",
+        form=Text(choices=TYPES),
+        points=2,
+        description='"undamped", "underdamped", "critically damped" or "overdamped"',
+        sample=_damped_system,
+        n_sampled=30,
+        edge=[
+            ((1.0, 0.0, 4.0), "c = 0"),
+            ((1.0, 4.0, 4.0), "c = 2 sqrt(k m) exactly"),
+            ((3.0, 2.0 * math.sqrt(3.0) * math.sqrt(7.0), 7.0),
+             "c = 2 sqrt(k) sqrt(m): critical, though zeta may be off 1 in the last bits"),
+            ((1.0, 3.99, 4.0), "just below critical"),
+            ((1.0, 4.0 * (1.0 + 1e-6), 4.0), "zeta = 1 + 1e-6: just above critical"),
+            ((1.0, 10.0, 4.0), "heavily damped"),
+            ((2.0, 0.1, 50.0), "lightly damped"),
+        ],
+    ),
+    function_exercise(
+        function="free_response",
+        assignment=A,
+        signature="free_response(t, x0, v0, m, c, k)",
+        reference="course.vibration:free_response",
+        form=Vector(rtol=1e-6, atol=1e-9),
+        points=4,
+        description="x(t) of the unforced system from x(0) = x0, x'(0) = v0, in closed form, every damping case",
+        sample=_free_args,
+        n_sampled=24,
+        edge=[
+            ((_times(6.0), 1.0, 0.0, 1.0, 0.0, 4.0), "undamped, released from rest: x0 cos(2 t)"),
+            ((_times(6.0), 1.0, 0.0, 1.0, 0.4, 4.0), "the chapter's example, zeta = 0.1"),
+            ((_times(6.0), 1.0, 0.0, 1.0, 4.0, 4.0), "critically damped, from rest"),
+            ((_times(6.0), 1.0, -5.0, 1.0, 4.0, 4.0),
+             "critically damped, thrown towards equilibrium: it crosses once"),
+            ((_times(6.0), 0.5, 1.0, 1.0, 4.0 * (1.0 + 1e-7), 4.0), "zeta = 1 + 1e-7, next to critical"),
+            ((_times(6.0), 0.5, 1.0, 1.0, 4.0 * (1.0 - 1e-7), 4.0), "zeta = 1 - 1e-7, next to critical"),
+            ((_times(20.0), -0.2, 3.0, 2.0, 20.0, 8.0), "overdamped, zeta = 2.5"),
+            ((_times(2.0), 0.0, 0.0, 1.0, 0.4, 4.0), "at rest at equilibrium: it stays there"),
+        ],
+    ),
+    function_exercise(
+        function="steady_state_amplitude_phase",
+        assignment=A,
+        signature="steady_state_amplitude_phase(m, c, k, F0, omega)",
+        reference="course.vibration:steady_state_amplitude_phase",
+        form=Tuple((Real(rtol=1e-8, atol=1e-12), Real(rtol=1e-8, atol=1e-9)), names=("X", "phase lag"),
+                   periods=(None, 2.0 * math.pi)),
+        points=3,
+        description="amplitude X and phase lag phi of x_ss = X cos(omega t - phi), phi in [0, pi]",
+        sample=_steady_args,
+        edge=[
+            ((1.0, 0.4, 4.0, 1.0, 0.0), "static load (omega = 0): X = F0/k, no lag"),
+            ((1.0, 0.4, 4.0, 1.0, 2.0), "at omega = omega_n: lag pi/2, X = F0/(c omega_n)"),
+            ((1.0, 0.4, 4.0, 1.0, 6.0), "well above resonance: lag close to pi"),
+            ((1.0, 0.0, 4.0, 1.0, 1.0), "undamped, below resonance: in phase"),
+            ((1.0, 0.0, 4.0, 1.0, 3.0), "undamped, above resonance: lag pi"),
+            ((2.0, 12.0, 8.0, 5.0, 1.0), "overdamped system, forced"),
+        ],
+    ),
+]

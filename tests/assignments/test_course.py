@@ -1,0 +1,103 @@
+"""The course as a whole: eight assignments, canonical notebooks, every graded function wired up."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from autograder import registry
+from autograder.nbgrader_course import COURSE_ROOT, assignment_ids
+
+ROOT = Path(__file__).resolve().parents[2]
+
+# SYLLABUS.md: assignment ids and their graded functions (fixed names).
+SYLLABUS = {
+    "00-simulation": ["pendulum_rhs", "pendulum_tension", "pendulum_period"],
+    "01-coordinates": ["cylindrical_acceleration", "spherical_acceleration", "bowl_rhs", "radius_of_curvature",
+                       "intrinsic_acceleration"],
+    "02-rotations": ["rot1", "rot2", "rot3", "R313", "R321", "euler313_rates", "euler321_rates", "attitude313_rhs"],
+    "03-momentum": ["projectile_rhs", "hits_ground", "projectile_range", "perfectly_inelastic", "impulse",
+                    "angular_momentum_z"],
+    "04-rotating-frames": ["absolute_velocity", "absolute_acceleration", "rotating_table_reaction", "hoop_rhs",
+                           "propeller_tip_velocity"],
+    "05-euler-equations": ["principal_moments", "euler_rhs", "top_rhs", "top_initial_state", "top_invariants"],
+    "06-laplace-poles": ["mck_transfer_function", "poles_and_zeros", "pole_stability", "damping_from_pole",
+                         "impulse_response"],
+    "07-harmonic-response": ["mck_rhs", "natural_frequency", "damping_ratio", "damping_type", "free_response",
+                             "steady_state_amplitude_phase"],
+}
+SEED_SECTIONS = ["1.1", "1.2", "1.3", "2.1", "2.2", "2.2.1", "2.2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8",
+                 "2.8.1", "2.8.2", "2.9", "3", "4.1", "4.1.1", "4.1.2", "5.1", "5.2", "5.3", "6.1", "6.2", "6.3",
+                 "6.4", "6.5", "7.1", "7.2"]
+
+
+def _source_notebooks():
+    return sorted((COURSE_ROOT / "source").glob("*/*.ipynb"))
+
+
+def test_the_course_has_the_eight_assignments_of_the_syllabus():
+    assert assignment_ids() == sorted(SYLLABUS)
+
+
+@pytest.mark.parametrize("assignment", sorted(SYLLABUS))
+def test_every_graded_function_is_registered_and_has_its_cells(assignment):
+    exercises = {ex.function: ex for ex in registry.by_assignment(assignment)}
+    missing = [f for f in SYLLABUS[assignment] if f not in exercises]
+    assert not missing, f"{assignment}: no exercise for {missing}"
+    cells = [c for nb in (COURSE_ROOT / "source" / assignment).glob("*.ipynb")
+             for c in nbformat.read(nb, as_version=4).cells]
+    ids = {c.metadata.get("nbgrader", {}).get("grade_id"): c for c in cells}
+    for ex in exercises.values():
+        assert ex.grade_id in ids, f"{assignment}: no check cell {ex.grade_id}"
+        sol = ids.get(ex.solution_id)
+        assert sol is not None, f"{assignment}: no solution cell {ex.solution_id}"
+        head = sol.source.split("### BEGIN SOLUTION")[0]
+        assert re.search(rf"def {re.escape(ex.function)}\(", head), f"the def line of {ex.function} is not visible"
+
+
+@pytest.mark.parametrize("path", _source_notebooks(), ids=lambda p: p.parent.name)
+def test_source_notebooks_are_cleared_and_canonically_formatted(path):
+    text = path.read_text(encoding="utf-8")
+    nb = nbformat.reads(text, as_version=4)
+    nbformat.validate(nb)
+    assert all(not c.get("outputs") and c.get("execution_count") is None for c in nb.cells if c.cell_type == "code")
+    assert text == nbformat.writes(nb) + "\n", "not in nbformat's stable formatting"
+    graded = [c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade")]
+    assert any(c.metadata["nbgrader"].get("solution") for c in graded), "no written-answer question"
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_coverage_table_is_current_and_covers_every_seed_section():
+    build = _load("build_coverage")
+    text = (COURSE_ROOT / "README.md").read_text(encoding="utf-8")
+    assert text == build.assemble(), "run: python scripts/build_coverage.py"
+    covered = {row.strip("|").split("|")[0].strip() for row in text.splitlines()
+               if row.startswith("|") and not row.startswith("|---")}
+    missing = [s for s in SEED_SECTIONS if s not in covered]
+    assert not missing, f"seed sections without a row: {missing}"
+
+
+@pytest.mark.slow
+def test_the_shipped_samples_are_made_from_the_current_notebooks(tmp_path):
+    from autograder.grading import prepare_course
+    from autograder.samples import write_samples
+
+    out = tmp_path / "course"
+    for a in assignment_ids():
+        prepare_course(a, out)
+    written = write_samples(COURSE_ROOT, release_root=out / "release", dest=tmp_path / "samples")
+    shipped = sorted(p.relative_to(COURSE_ROOT / "samples") for p in (COURSE_ROOT / "samples").rglob("*.ipynb"))
+    fresh = sorted(p.relative_to(tmp_path / "samples") for p in written)
+    assert shipped == fresh, "run: python -m autograder.samples"
+    for rel in fresh:
+        assert (COURSE_ROOT / "samples" / rel).read_text() == (tmp_path / "samples" / rel).read_text(), rel
