@@ -2,9 +2,12 @@
 
 ``grade_assignment`` takes nbgrader's layout (``SUBMISSIONS/<student_id>/<assignment>/<nb>.ipynb``) and
 an output folder that it makes into an nbgrader course root (``source/``, ``release/``,
-``submitted/``, ``autograded/``, ``feedback/``, ``gradebook.db``).  Submissions are graded in parallel
-worker processes; each worker runs the student's code sealed (:mod:`autograder.sandbox`) and judges
-the outputs (:mod:`autograder.checks`).  Only the main process writes: the autograded notebooks, then
+``submitted/``, ``autograded/``, ``feedback/``, ``gradebook.db``).  Submissions are graded in parallel,
+each in a worker process of its own (forked for it, so a worker that dies is known to have died on
+that submission); each worker runs the student's code sealed (:mod:`autograder.sandbox`) and judges
+the outputs (:mod:`autograder.checks`).  A worker that dies is retried once, then its submission is
+marked ``crashed``; a worker that fails with an error marks its submission ``error`` and leaves it
+to be graded again on the next run.  Only the main process writes: the autograded notebooks, then
 the gradebook (one transaction per submission), then a ledger entry.  A rerun after an interruption
 skips submissions whose ledger entry matches their files, so it finishes the rest and gives the same
 grades.  A second grader on the same output folder is refused while the first holds the lock.
@@ -22,18 +25,18 @@ import shutil
 import sys
 import time
 import warnings
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from concurrent.futures.process import BrokenProcessPool
+from collections import deque
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import nbformat
 
 from . import registry
-from .checks import CheckResult, calls_for, judge
+from .checks import CheckResult, calls_for, judge, reference_values
 from .nbgrader_course import COURSE_ROOT, api
 from .sandbox import Limits, run_sealed
-from .submission import SubmissionError, inspect, read_notebook, released_layout
+from .submission import MAX_NOTEBOOK_BYTES, SubmissionError, inspect, read_notebook, released_layout
 
 __all__ = ["GraderBusy", "GradeReport", "grade_assignment", "ledger_rows", "prepare_course"]
 
@@ -163,9 +166,13 @@ def grade_submission(task: dict) -> dict:
     for nb_name, released_path in task["notebooks"].items():
         released = nbformat.read(released_path, as_version=4)
         layout = released_layout(released)
-        path = Path(task["submission"]) / f"{nb_name}.ipynb"
+        folder = Path(task["submission"])
+        path = folder / f"{nb_name}.ipynb"
         results: dict[str, CheckResult] = {}
         try:
+            if folder.resolve() != folder.absolute():
+                raise SubmissionError("error", f"the submission folder {folder.name} is (or is inside) a "
+                                               "symbolic link; submit the notebook itself")
             submitted = read_notebook(path)
             insp = inspect(submitted, released)
         except SubmissionError as exc:
@@ -199,7 +206,7 @@ def grade_submission(task: dict) -> dict:
                     hint = _missing_hint(ex, outcome)
                     results[ex.grade_id] = CheckResult.zero(ex, "missing", hint)
                 else:
-                    results[ex.grade_id] = judge(ex, cases[ex.id], outcome.outputs[ex.id], seed=task["seed"])
+                    results[ex.grade_id] = _judge(ex, cases[ex.id], outcome.outputs[ex.id], task["seed"])
             for gid, cell in layout.items():
                 if cell.manual and gid in insp.tampered:
                     results[gid] = CheckResult(gid, 0.0, cell.points, "tampered", insp.tampered[gid])
@@ -214,6 +221,15 @@ def grade_submission(task: dict) -> dict:
         autograded[nb_name] = nbformat.writes(_autograded_notebook(submitted, released, layout, results))
     return {"student": task["student"], "rows": rows, "grades": grades, "autograded": autograded,
             "notes": notes, "digest": task["digest"]}
+
+
+def _judge(ex, cases, outputs, seed) -> CheckResult:
+    """:func:`judge`, with a grader-side failure on one answer costing that answer, not the run."""
+    try:
+        return judge(ex, cases, outputs, seed=seed)
+    except Exception as exc:  # noqa: BLE001 - whatever the outputs were, the other exercises go on
+        return CheckResult.zero(ex, "error", f"the grader could not read this answer "
+                                             f"({type(exc).__name__}: {str(exc)[:160]})")
 
 
 def _missing_hint(ex, outcome) -> str:
@@ -237,17 +253,30 @@ def _row(task, nb_name, exercise, score, max_score, status, message) -> dict:
     }
 
 
+def _cell_grade_id(cell) -> str | None:
+    md = cell.get("metadata")
+    meta = md.get("nbgrader") if isinstance(md, dict) else None
+    gid = meta.get("grade_id") if isinstance(meta, dict) else None
+    return gid if isinstance(gid, str) else None
+
+
 def _autograded_notebook(submitted, released, layout, results):
-    """The submission with outputs cleared, check cells restored and the grader's verdicts shown."""
+    """The submission with outputs cleared, check cells restored and the grader's verdicts shown.
+
+    nbgrader metadata that the release does not have (a cell the student marked as graded, or a
+    graded cell renamed) is dropped, so nbgrader's feedback sees exactly the released graded cells.
+    """
     base = submitted if submitted is not None else released
     nb = nbformat.from_dict(json.loads(nbformat.writes(base)))
-    rel_cells = {c.metadata.get("nbgrader", {}).get("grade_id"): c for c in released.cells}
+    rel_cells = {_cell_grade_id(c): c for c in released.cells}
     kept, seen = [], set()
     for cell in nb.cells:
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None
-        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        gid = _cell_grade_id(cell)
+        if gid not in rel_cells and isinstance(cell.get("metadata"), dict):
+            cell.metadata.pop("nbgrader", None)
         if gid in layout:
             if gid in seen:
                 continue  # a duplicate of a graded cell is dropped
@@ -259,7 +288,7 @@ def _autograded_notebook(submitted, released, layout, results):
         if gid not in seen:
             kept.append(nbformat.from_dict(json.loads(json.dumps(rel_cells[gid]))))
     for cell in kept:
-        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        gid = _cell_grade_id(cell)
         if cell.cell_type == "code" and gid in results and not layout[gid].manual:
             cell.outputs = [_result_output(results[gid])]
     nb.cells = kept
@@ -276,7 +305,14 @@ def _submission_digest(folder: Path, notebooks) -> str:
         p = folder / f"{name}.ipynb"
         h.update(name.encode())
         try:
-            h.update(p.read_bytes() if p.is_file() and not p.is_symlink() else b"<missing>")
+            if not p.is_file() or p.is_symlink():
+                h.update(b"<missing>")
+            elif p.stat().st_size > MAX_NOTEBOOK_BYTES:  # refused unread; size and time tell a change
+                h.update(f"<too large {p.stat().st_size} {p.stat().st_mtime_ns}>".encode())
+            else:
+                with open(p, "rb") as fh:
+                    for chunk in iter(lambda: fh.read(1 << 20), b""):
+                        h.update(chunk)
         except OSError:
             h.update(b"<unreadable>")
     return h.hexdigest()
@@ -358,7 +394,7 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
                 try:
                     saved = json.loads(entry.read_text())
                     if saved.get("digest") == digest and saved.get("seed") == seed \
-                            and saved.get("version") == LEDGER_VERSION:
+                            and saved.get("version") == LEDGER_VERSION and not saved.get("retry"):
                         report.resumed.append(student)
                         continue
                 except ValueError:
@@ -376,7 +412,8 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
                 progress(len(report.graded) + len(report.resumed), len(students), res["student"],
                          f"{got:g}/{top:g}")
 
-        _run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks)
+        _run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks,
+                  keep_from_workers=(lock.fh.fileno(),))
 
         report.rows = [r for r in ledger_rows(out) if r["assignment"] == assignment]
         _write_csv(out / "grades.csv", ledger_rows(out))
@@ -390,36 +427,132 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
     return report
 
 
-def _run_pool(tasks, workers, commit, assignment, notebooks) -> None:
-    """Run ``grade_submission`` over ``tasks``; a dying worker gets its submission retried once, alone."""
-    retry: list[dict] = []
-    if tasks:
-        with ProcessPoolExecutor(max_workers=min(workers, len(tasks))) as pool:
-            futures = {pool.submit(grade_submission, t): t for t in tasks}
-            for fut in as_completed(futures):
-                try:
-                    commit(fut.result())
-                except BrokenProcessPool:
-                    retry.append(futures[fut])
-    for task in retry:  # one at a time, so a crash is attributed to the submission that caused it
+def _task_deadline(task: dict) -> float:
+    """Wall time after which a worker is deemed stuck: the sandbox's own worst case, plus judging."""
+    lim = Limits(**task.get("limits", {}))
+    per_notebook = (lim.max_reruns + 1) * (lim.boot_seconds + 10) + lim.total_seconds
+    return len(task["notebooks"]) * per_notebook + 120
+
+
+def _die_with_parent(parent: int) -> None:
+    """Have the kernel kill this process when the grader dies (so no worker outlives it)."""
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:
+        os._exit(1)
+
+
+def _worker(task: dict, conn, parent: int, close_fds) -> None:
+    """Body of a worker process: grade one submission and send the result (or the error) back."""
+    _die_with_parent(parent)
+    for fd in close_fds:  # the grader's lock belongs to the grader alone
         try:
-            with ProcessPoolExecutor(max_workers=1) as pool:
-                commit(pool.submit(grade_submission, task).result())
-        except BrokenProcessPool:
-            commit(_crashed(task, notebooks))
+            os.close(fd)
+        except OSError:
+            pass
+    try:
+        message = ("ok", grade_submission(task))
+    except Exception as exc:  # noqa: BLE001 - reported to the main process, which records it
+        message = ("error", f"{type(exc).__name__}: {str(exc)[:300]}")
+    conn.send(message)
+    conn.close()
 
 
-def _crashed(task: dict, notebooks) -> dict:
+def _run_pool(tasks, workers, commit, assignment, notebooks, *, keep_from_workers=()) -> None:
+    """Grade ``tasks`` in forked worker processes, ``workers`` at a time, one process per submission.
+
+    A worker that dies (killed, out of memory, or stuck past :func:`_task_deadline`) gets its
+    submission retried once in a fresh process; a second death marks it ``crashed``.  A worker that
+    raises marks its submission ``error`` (and the ledger lets the next run grade it again).
+    """
+    import multiprocessing
+    from multiprocessing.connection import wait
+
+    if not tasks:
+        return
+    for ex in registry.by_assignment(assignment):
+        try:  # reference values computed once here are inherited by every forked worker
+            reference_values(ex, ex.make_cases(tasks[0]["seed"]), tasks[0]["seed"])
+        except Exception:  # noqa: BLE001 - the workers meet (and report) the same failure
+            pass
+    ctx = multiprocessing.get_context("fork")
+    queue, deaths, running = deque(tasks), {}, {}
+    me = os.getpid()
+
+    def finish(conn, task, message) -> None:
+        kind, payload = message
+        if kind == "ok":
+            commit(payload)
+        elif kind == "error":
+            commit(_failed(task, notebooks, "error", f"the grader failed on this submission ({payload}); "
+                                                     "it will be graded again on the next run", retry=True))
+        else:
+            student = task["student"]
+            deaths[student] = deaths.get(student, 0) + 1
+            if deaths[student] < 2:
+                queue.append(task)
+            else:
+                commit(_crashed(task, notebooks, payload))
+
+    try:
+        while queue or running:
+            while queue and len(running) < max(1, workers):
+                task = queue.popleft()
+                recv, send = ctx.Pipe(duplex=False)
+                proc = ctx.Process(target=_worker, args=(task, send, me, keep_from_workers),
+                                   name=f"grade-{task['student']}")
+                proc.start()
+                send.close()
+                running[recv] = (proc, task, time.monotonic() + _task_deadline(task))
+            for conn in wait(list(running), timeout=1.0):
+                proc, task, _ = running.pop(conn)
+                try:
+                    message = conn.recv()
+                except (EOFError, OSError):
+                    message = ("died", "the grading worker died twice on this submission")
+                except Exception as exc:  # noqa: BLE001 - an unreadable result is a grader error
+                    message = ("error", f"unreadable result: {type(exc).__name__}")
+                conn.close()
+                proc.join(timeout=30)
+                if proc.is_alive():
+                    proc.kill()
+                    proc.join()
+                finish(conn, task, message)
+            now = time.monotonic()
+            for conn, (proc, task, deadline) in list(running.items()):
+                if now > deadline:
+                    running.pop(conn)
+                    proc.kill()
+                    proc.join()
+                    conn.close()
+                    finish(conn, task, ("died", "the grading worker got stuck twice on this submission"))
+    finally:
+        for conn, (proc, _, _) in running.items():
+            proc.kill()
+            proc.join()
+            conn.close()
+
+
+def _failed(task: dict, notebooks, status: str, message: str, *, retry: bool = False) -> dict:
+    """Zero rows with ``status`` and ``message`` for every graded cell of the task's notebooks."""
     rows, grades = [], {}
     exercises = {ex.grade_id: ex for ex in registry.by_assignment(task["assignment"])}
     for nb_name, path in notebooks.items():
         for gid, cell in released_layout(nbformat.read(path, as_version=4)).items():
             ex = exercises.get(gid)
-            rows.append(_row(task, nb_name, ex.id if ex else gid, 0.0, cell.points, "crashed",
-                             "the grading worker died twice on this submission"))
+            rows.append(_row(task, nb_name, ex.id if ex else gid, 0.0, cell.points, status, message))
             grades[f"{nb_name}/{gid}"] = [0.0, False]
     return {"student": task["student"], "rows": rows, "grades": grades, "autograded": {}, "notes": [],
-            "digest": task["digest"]}
+            "digest": task["digest"], "retry": retry}
+
+
+def _crashed(task: dict, notebooks, message: str = "the grading worker died twice on this submission") -> dict:
+    return _failed(task, notebooks, "crashed", message)
 
 
 def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_dir: Path,
@@ -450,7 +583,7 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
         gb.db.commit()
     _atomic_write(ledger_dir / f"{student}.json", json.dumps(
         {"version": LEDGER_VERSION, "digest": res["digest"], "seed": seed, "rows": res["rows"],
-         "notes": res["notes"]}, indent=1))
+         "notes": res["notes"], "retry": bool(res.get("retry"))}, indent=1))
 
 
 def ledger_rows(out: Path) -> list[dict]:

@@ -25,7 +25,7 @@ def check(function: str, fn=None, *, quiet: bool = False) -> CheckResult:
     fn : callable
         The student's function (the object, not its name).
     quiet : bool
-        Return the result without displaying it.
+        Do not display a failing result before raising.
 
     Returns
     -------
@@ -41,13 +41,15 @@ def check(function: str, fn=None, *, quiet: bool = False) -> CheckResult:
         raise AssertionError(f"{function} is not defined as a function yet: run the cell with its def line")
     cases = ex.make_cases(PUBLIC_SEED)
     result = judge(ex, cases, run_locally(fn, cases), seed=PUBLIC_SEED)
-    if not quiet:
-        try:
-            from IPython.display import display
-
-            display(result)
-        except ImportError:
-            print(result.text())
     if result.score < result.max_score:
+        # The cell stops at the exception, so show the verdict first; a passing result is shown as the
+        # cell's value instead (displaying it here too would show it twice).
+        if not quiet:
+            try:
+                from IPython.display import display
+
+                display(result)
+            except ImportError:
+                print(result.text())
         raise AssertionError(result.message)
     return result

@@ -150,23 +150,47 @@ class _Reporter:
 
 
 def _seal(job: dict) -> None:
-    """Hide what graded code must not see, then drop privileges (only when run as root)."""
+    """Hide what graded code must not see, give it a private writable folder, drop privileges.
+
+    Hiding and mounting happen only when run as root (inside the grader's private namespaces).
+    After the user id changes the kernel forgets the death signal ``unshare`` gave us, so it is set
+    again: if the grader dies, so does this process and with it the whole PID namespace.
+    """
     seal = job.get("seal") or {}
-    if seal.get("hide") and os.geteuid() == 0:
+    root = os.geteuid() == 0
+    if seal.get("hide") and root:
         hide_paths(seal["hide"], seal.get("stash", "/run"))
+    scratch = seal.get("scratch")
+    if scratch and scratch.get("mount") and root:
+        owner = f",uid={seal['uid']},gid={seal['gid']}" if seal.get("uid") is not None else ""
+        _mount("none", scratch["path"], "tmpfs", _MS_NOSUID | _MS_NODEV,
+               f"size={int(scratch['size'])},nr_inodes=20000,mode=0700{owner}")
     if seal.get("rlimits"):
         import resource
 
         for name, value in seal["rlimits"].items():
             lim = getattr(resource, name)
             resource.setrlimit(lim, (value, value))
-    if os.geteuid() == 0 and seal.get("uid") is not None:
+    if root and seal.get("uid") is not None:
         os.setgroups([])
         os.setgid(seal["gid"])
         os.setuid(seal["uid"])
+        _die_with_parent()
+    if scratch:
+        os.chdir(scratch["path"])
 
 
-_MS_RDONLY, _MS_REMOUNT, _MS_BIND, _MS_MOVE, _MS_REC, _MS_PRIVATE = 1, 32, 4096, 8192, 16384, 1 << 18
+def _die_with_parent() -> None:
+    import ctypes
+    import signal
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    pr_set_pdeathsig = 1
+    libc.prctl(pr_set_pdeathsig, int(signal.SIGKILL), 0, 0, 0)
+
+
+_MS_RDONLY, _MS_NOSUID, _MS_NODEV, _MS_REMOUNT = 1, 2, 4, 32
+_MS_BIND, _MS_MOVE, _MS_REC, _MS_PRIVATE = 4096, 8192, 16384, 1 << 18
 
 
 def _mount(source, target, fstype, flags, data=""):
@@ -231,7 +255,8 @@ def main() -> None:
         __import__(module)
     _seal(job)
     # The student's prints go nowhere: scores never depend on output, and floods cost nothing.
-    devnull = os.open(os.devnull, os.O_WRONLY)
+    devnull = os.open(os.devnull, os.O_RDWR)
+    os.dup2(devnull, 0)
     os.dup2(devnull, 1)
     os.dup2(devnull, 2)
     report.send(ev="ready")

@@ -44,10 +44,12 @@ class GradedCell:
 def read_notebook(path: Path) -> nbformat.NotebookNode:
     """Read a submitted notebook, or raise :class:`SubmissionError` saying plainly why not."""
     path = Path(path)
-    if not path.is_file():
-        raise SubmissionError("missing", f"{path.name} was not submitted")
     if path.is_symlink():
         raise SubmissionError("error", f"{path.name} is a symbolic link, not a notebook file")
+    if not path.exists():
+        raise SubmissionError("missing", f"{path.name} was not submitted")
+    if not path.is_file():
+        raise SubmissionError("error", f"{path.name} is not a regular file")
     size = path.stat().st_size
     if size > MAX_NOTEBOOK_BYTES:
         raise SubmissionError("error", f"{path.name} is {size / 1024**2:.0f} MiB, over the 64 MiB limit")
@@ -60,6 +62,8 @@ def read_notebook(path: Path) -> nbformat.NotebookNode:
         data = json.loads(text)
     except ValueError as exc:
         raise SubmissionError("error", f"{path.name} is not valid JSON ({exc})") from None
+    except RecursionError:
+        raise SubmissionError("error", f"{path.name} is not a notebook (JSON nested too deeply)") from None
     if not isinstance(data, dict) or not isinstance(data.get("cells"), list):
         raise SubmissionError("error", f"{path.name} is not a notebook (no list of cells)")
     major = data.get("nbformat")
@@ -68,18 +72,46 @@ def read_notebook(path: Path) -> nbformat.NotebookNode:
     try:
         nb = nbformat.from_dict(data)
         for cell in nb.cells:
-            if not isinstance(cell.get("source", ""), str):
-                cell["source"] = "".join(cell["source"])
+            if not isinstance(cell, dict):
+                raise ValueError("a cell is not a JSON object")
+            source = cell.get("source", "")
+            if not isinstance(source, str):
+                if not isinstance(source, list) or not all(isinstance(s, str) for s in source):
+                    raise ValueError("a cell's source is not text")
+                source = "".join(source)
+            cell["source"] = source
             if cell.get("cell_type") not in ("code", "markdown", "raw"):
                 raise ValueError(f"unknown cell type {cell.get('cell_type')!r}")
+            # Hand-edited metadata of the wrong shape is dropped: graded cells then show as tampered.
+            if not isinstance(cell.get("metadata"), dict):
+                cell["metadata"] = nbformat.NotebookNode()
+            if "nbgrader" in cell.metadata and not isinstance(cell.metadata["nbgrader"], dict):
+                del cell.metadata["nbgrader"]
+            if cell.cell_type == "code":
+                cell["outputs"] = []  # never read; dropping them keeps huge outputs out of the pipeline
+        if not isinstance(nb.get("metadata"), dict):
+            nb["metadata"] = nbformat.NotebookNode()
     except Exception as exc:
         raise SubmissionError("error", f"{path.name} has malformed cells ({exc})") from None
     return nb
 
 
 def _meta(cell) -> dict:
-    meta = cell.get("metadata", {}).get("nbgrader", {})
+    md = cell.get("metadata", {})
+    meta = md.get("nbgrader", {}) if isinstance(md, dict) else {}
     return meta if isinstance(meta, dict) else {}
+
+
+def _grade_id(cell) -> str | None:
+    gid = _meta(cell).get("grade_id")
+    return gid if isinstance(gid, str) else None
+
+
+def _points(meta: dict) -> float | None:
+    try:
+        return float(meta.get("points", -1))
+    except (TypeError, ValueError):
+        return None
 
 
 def released_layout(nb) -> dict[str, GradedCell]:
@@ -120,7 +152,7 @@ def inspect(submitted, released) -> Inspection:
     seen: dict[str, int] = {}
     for cell in submitted.cells:
         meta = _meta(cell)
-        gid = meta.get("grade_id")
+        gid = _grade_id(cell)
         if gid in layout:
             seen[gid] = seen.get(gid, 0) + 1
             want = layout[gid]
@@ -128,17 +160,20 @@ def inspect(submitted, released) -> Inspection:
                 result.tampered[gid] = f"graded cell {gid} was changed from {want.cell_type} to {cell.cell_type}"
             elif not want.manual and cell.source.rstrip() != want.source.rstrip():
                 result.tampered[gid] = f"the locked check cell {gid} was edited"
-            elif meta.get("grade") is not True or float(meta.get("points", -1)) != want.points:
+            elif meta.get("grade") is not True or _points(meta) != want.points:
                 result.tampered[gid] = f"the grading metadata of cell {gid} was edited"
             if not want.manual:
                 continue  # check cells never run as student code
         if cell.cell_type != "code":
             continue
-        tags = cell.get("metadata", {}).get("tags", [])
+        tags = cell.metadata.get("tags", []) if isinstance(cell.get("metadata"), dict) else []
         if isinstance(tags, list) and SKIP_TAG in tags:
             continue
         source = locked.get(gid, cell.source) if gid else cell.source
         result.code_cells.append(source)
+    if layout and not seen:
+        raise SubmissionError("error", "none of the graded cells of this assignment's notebook is in it: "
+                                       "is it the notebook of another assignment, or were they all deleted?")
     for gid in layout:
         count = seen.get(gid, 0)
         if count == 0:

@@ -17,11 +17,14 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import nbformat
+
 from . import registry
 from .checks import judge, run_locally
 from .grading import grade_assignment, prepare_course
 from .misconceptions import catalogue
 from .nbgrader_course import COURSE_ROOT, assignment_ids
+from .submission import released_layout
 
 __all__ = ["Finding", "validate"]
 
@@ -37,6 +40,20 @@ class Finding:
     detail: str
 
 
+def _instructor_copy(source: Path, released: Path, dest: Path) -> None:
+    """The source notebook as a student would hand it in with every solution written: its check
+    cells as released (nbgrader strips hidden tests from them, and a check cell that differs from the
+    release counts as tampered)."""
+    nb = nbformat.read(source, as_version=4)
+    layout = released_layout(nbformat.read(released, as_version=4))
+    for cell in nb.cells:
+        meta = cell.get("metadata", {}).get("nbgrader", {})
+        gid = meta.get("grade_id") if isinstance(meta, dict) else None
+        if gid in layout and not layout[gid].manual:
+            cell.source = layout[gid].source
+    nbformat.write(nb, dest)
+
+
 def _pipeline_findings(assignment: str, root: Path, tmp: Path) -> list[Finding]:
     out = tmp / "out"
     release = prepare_course(assignment, out, source_root=root)
@@ -45,7 +62,10 @@ def _pipeline_findings(assignment: str, root: Path, tmp: Path) -> list[Finding]:
         dest = subs / who / assignment
         dest.mkdir(parents=True)
         for nb in folder.glob("*.ipynb"):
-            shutil.copy(nb, dest / nb.name)
+            if who == "instructor" and (release / nb.name).is_file():
+                _instructor_copy(nb, release / nb.name, dest / nb.name)
+            else:
+                shutil.copy(nb, dest / nb.name)
     report = grade_assignment(assignment, subs, out, source_root=root, feedback=False)
     findings = []
     for row in report.rows:

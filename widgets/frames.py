@@ -165,14 +165,13 @@ class FrameExplorer(ipw.VBox):
             u = ", ".join(f"{c:+.3f}".replace("-", "&minus;") for c in units[i])
             rows.append([f"<b style='color:{BASIS_COLORS[i]}'>{SYMBOLS[n]}</b>", f"({u})",
                          f"{fmt(v_comp[i], 4, tiny=TINY)} m/s", f"{fmt(a_comp[i], 4, tiny=TINY)} m/s²"])
-        c = snap.coordinates
+        c = {k: fmt(x, 4, TINY) for k, x in snap.coordinates.items()}
         if basis == "cylindrical":
-            coords = (f"r = {fmt(c['r'], 4)} m, θ = {fmt(c['theta'], 4)} rad, z = {fmt(c['z'], 4)} m; "
-                      f"dr/dt = {fmt(c['rdot'], 4)} m/s, dθ/dt = {fmt(c['thetadot'], 4)} rad/s")
+            coords = (f"r = {c['r']} m, θ = {c['theta']} rad, z = {c['z']} m; "
+                      f"dr/dt = {c['rdot']} m/s, dθ/dt = {c['thetadot']} rad/s")
         elif basis == "spherical":
-            coords = (f"ρ = {fmt(c['rho'], 4)} m, φ = {fmt(c['phi'], 4)} rad (from +z), "
-                      f"θ = {fmt(c['theta'], 4)} rad; dρ/dt = {fmt(c['rhodot'], 4)} m/s, "
-                      f"dφ/dt = {fmt(c['phidot'], 4)} rad/s")
+            coords = (f"ρ = {c['rho']} m, φ = {c['phi']} rad (from +z), θ = {c['theta']} rad; "
+                      f"dρ/dt = {c['rhodot']} m/s, dφ/dt = {c['phidot']} rad/s")
         else:
             coords = (f"radius of curvature ρ = {fmt(snap.radius_of_curvature, 4)} m; "
                       f"a<sub>n</sub> = (ds/dt)²/ρ, a<sub>t</sub> = d²s/dt²")

@@ -23,6 +23,7 @@ import math
 import bqplot as bq
 import ipywidgets as ipw
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from course.pendulum import PENDULUM
 
@@ -35,6 +36,17 @@ __all__ = ["PendulumExplorer", "pendulum_explorer"]
 N_FRAMES = 200
 MAX_STEP_MARKERS = 600  # beyond this the step dots would merge into a line and slow the browser
 BLUE, ORANGE, GREY, RED = "#1f77b4", "#ff7f0e", "#999999", "#d62728"
+
+
+def _set_range(figure, scale, lo, hi):
+    """Set a scale's range and give its axis round tick values (bqplot would tick the raw limits)."""
+    scale.min, scale.max = float(lo), float(hi)
+    ticks = MaxNLocator(nbins=5, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
+    ticks = ticks[(ticks >= lo - 1e-12 * (hi - lo)) & (ticks <= hi + 1e-12 * (hi - lo))]
+    ticks[np.abs(ticks) < 1e-12 * (hi - lo)] = 0.0  # an exact zero, not 2e-16
+    for axis in figure.axes:
+        if axis.scale is scale:
+            axis.tick_values = ticks
 
 
 def _figure(marks, x_scale, y_scale, x_label, y_label, title, width="370px"):
@@ -62,9 +74,10 @@ class PendulumExplorer(ipw.VBox):
             description="amplitude θ₀ (deg)", style=style, layout=wide, readout_format=".0f")
         self.length = ipw.FloatSlider(value=length.check(l), min=length.low, max=length.high, step=0.05,
                                       description="string length l (m)", style=style, layout=wide)
+        # Tight tolerances with a low-order method take a second or more: solve on release, not per pixel.
         self.rtol = ipw.FloatLogSlider(value=rtol, base=10, min=-10, max=-2, step=0.5,
                                        description="solver rtol", style=style, layout=wide,
-                                       readout_format=".0e")
+                                       readout_format=".0e", continuous_update=False)
         self.method = ipw.Dropdown(options=METHODS, value=method, description="solver method", style=style,
                                    layout=ipw.Layout(width="300px"))
         self.play = ipw.Play(value=0, min=0, max=N_FRAMES - 1, step=1, interval=40, repeat=True,
@@ -138,7 +151,7 @@ class PendulumExplorer(ipw.VBox):
         self.run = run
         l, g = run.l, run.g
         for scale in (self._bx, self._by):
-            scale.min, scale.max = -1.2 * l, 1.2 * l
+            _set_range(self.bob_figure, scale, -1.2 * l, 1.2 * l)
         th_sep, w_sep = separatrix(g, l)
         w_max = 2.0 * math.sqrt(g / l)
         x_half = max(1.1 * math.pi, 1.05 * float(np.max(np.abs(run.theta))))
@@ -147,8 +160,8 @@ class PendulumExplorer(ipw.VBox):
             self._sep.x, self._sep.y = [th_sep, th_sep], [w_sep, -w_sep]
         with self._orbit.hold_sync():
             self._orbit.x, self._orbit.y = run.theta, run.thetadot
-        self._px.min, self._px.max = -x_half, x_half
-        self._py.min, self._py.max = -y_half, y_half
+        _set_range(self.phase_figure, self._px, -x_half, x_half)
+        _set_range(self.phase_figure, self._py, -y_half, y_half)
 
         amp = max(float(np.max(np.abs(run.theta))), 0.05)
         with self._theta.hold_sync():
@@ -160,8 +173,8 @@ class PendulumExplorer(ipw.VBox):
             self._steps.x = run.step_t if keep else run.step_t[:1]
             self._steps.y = run.step_theta if keep else run.step_theta[:1]
             self._steps.visible = keep
-        self._tx.min, self._tx.max = 0.0, float(run.t[-1])
-        self._ty.min, self._ty.max = -1.15 * amp, 1.15 * amp
+        _set_range(self.time_figure, self._tx, 0.0, float(run.t[-1]))
+        _set_range(self.time_figure, self._ty, -1.15 * amp, 1.15 * amp)
         with self._trace.hold_sync():
             self._trace.x, self._trace.y = run.bob
 

@@ -87,7 +87,8 @@ def nutation_kind(z0, p) -> str:
     bounds = nutation_bounds(z0, p)
     _, h_z, h_3 = top_invariants(z0, p)
     scale = abs(h_z) + abs(h_3) + 1e-300
-    if bounds.u_high - bounds.u_low <= 1e-9:
+    # A double root of the cubic comes out split by ~sqrt(machine epsilon); 1e-6 in u is under 1e-4 deg.
+    if bounds.u_high - bounds.u_low <= 1e-6:
         return "steady precession"
     g_low, g_high = h_z - h_3 * bounds.u_low, h_z - h_3 * bounds.u_high
     if min(abs(g_low), abs(g_high)) <= 1e-7 * scale:
@@ -177,14 +178,41 @@ class TopTrajectory:
         return np.column_stack([self.t, self.z[:, :3], self.b1, self.axis]).astype(np.float32)
 
 
+def _checked(rhs, source: str):
+    """Wrap a student's ``rhs`` so that a wrong shape or a NaN stops the run with a clear message.
+
+    (A NaN derivative would otherwise send scipy's step-size control into an endless loop.)
+    """
+
+    def checked(t, z, p):
+        out = np.asarray(rhs(t, z.copy(), dict(p)), dtype=float)
+        if out.shape != (6,):
+            raise ValueError(f"{source} returned shape {out.shape}; expected 6 derivatives "
+                             "[phidot, thetadot, psidot, w1dot, w2dot, w3dot]")
+        if not np.all(np.isfinite(out)):
+            raise ValueError(f"{source} returned non-finite values {out} at t = {t:.4g} s, z = {np.round(z, 4)}")
+        return out
+
+    return checked
+
+
 def _near_vertical(t, z, p):
     return math.sin(z[1]) ** 2 - SIN_LIMIT**2
 
 
-_near_vertical_event = Event(_near_vertical, terminal=True, direction=-1, name="near_vertical")
+def _through_vertical(t, z, p):
+    return math.sin(z[1])
 
 
-def top_trajectory(spin=30.0, precession=0.0, tilt=math.radians(30.0), *, duration=5.0, params=None,
+# The band event catches an approach; the sign change of sin(theta) catches a fast pass straight through,
+# which a solver step can jump over the narrow band in.
+_VERTICAL_EVENTS = [
+    Event(_near_vertical, terminal=True, direction=-1, name="near_vertical"),
+    Event(_through_vertical, terminal=True, direction=0, name="through_vertical"),
+]
+
+
+def top_trajectory(spin=30.0, precession=0.0, tilt=math.pi / 6, *, duration=5.0, params=None,
                    rhs=None, n_frames=None, rtol=1e-9, atol=1e-9) -> TopTrajectory:
     """Simulate the heavy top from ``theta0 = tilt``, ``phidot0 = precession``, ``psidot0 = spin``.
 
@@ -231,17 +259,16 @@ def top_trajectory(spin=30.0, precession=0.0, tilt=math.radians(30.0), *, durati
         per_second = max(60.0, 30.0 * nutation_rate / (2.0 * math.pi))
         n_frames = int(np.clip(math.ceil(duration * per_second) + 1, 120, 6000))
     t_eval = np.linspace(0.0, duration, int(n_frames))
-    own = rhs is not None
-    fn = rhs if own else top_rhs
-    source = f"your {getattr(fn, '__name__', 'rhs')}" if own else "reference top_rhs"
+    source = f"your {getattr(rhs, '__name__', 'rhs')}" if rhs is not None else "reference top_rhs"
+    fn = _checked(rhs, source) if rhs is not None else top_rhs
     message = ""
     try:
-        res = simulate(fn, (0.0, duration), z0, p, t_eval=t_eval, events=[_near_vertical_event],
+        res = simulate(fn, (0.0, duration), z0, p, t_eval=t_eval, events=_VERTICAL_EVENTS,
                        method="DOP853", rtol=rtol, atol=atol, state_names=STATE_NAMES)
         t, z = res.t, res.z
-        if res.terminated_by == "near_vertical":
-            message = (f"stopped at t = {res.t_events['near_vertical'][0]:.3g} s: the axis came within 0.5 deg "
-                       "of the vertical, where the 3-1-3 angles are singular")
+        if res.terminated_by is not None:
+            message = (f"stopped at t = {res.t_events[res.terminated_by][0]:.3g} s: the axis came within "
+                       "0.5 deg of the vertical, where the 3-1-3 angles are singular")
         elif not res.success:
             message = f"the solver stopped early: {res.message}"
     except Exception as exc:  # a student's function may fail in any way; say how, keep the start

@@ -33,6 +33,7 @@ def rhs_exercise(
     trajectory_rtol: float = 1e-5,
     sample: Callable[[np.random.Generator], tuple] | None = None,
     solver: dict | None = None,
+    signature: str | None = None,
 ) -> Exercise:
     """Declare a graded right-hand side ``function(t, z, p)`` of ``model``.
 
@@ -57,6 +58,8 @@ def rhs_exercise(
         ``sample(rng) -> (z, p)`` replacing ``model.sample``.
     solver : dict, optional
         Solver options for trajectory cases (default DOP853, rtol 1e-10, atol 1e-12).
+    signature : str, optional
+        The ``def`` line's signature when the state is not called ``z`` (default ``function(t, z, p)``).
     """
     keys = tuple(param_keys) if param_keys is not None else model.parameter_names
     names = model.state_names
@@ -82,7 +85,7 @@ def rhs_exercise(
     return Exercise(
         function=function,
         assignment=assignment,
-        signature=f"{function}(t, z, p)",
+        signature=signature or f"{function}(t, z, p)",
         reference=reference,
         cases=cases,
         form=Vector(len(names), rtol=rtol, atol=atol, names=derivative_names),

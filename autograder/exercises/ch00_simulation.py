@@ -71,6 +71,7 @@ EXERCISES = [
             ((math.pi / 2, GUIDE), "the guide's release from the horizontal"),
             ((0.01, GUIDE), "small swing: close to 2 pi sqrt(l/g)"),
             ((math.radians(170), GUIDE), "170 degrees: far from the small-angle period"),
+            ((-math.pi / 3, GUIDE), "released on the other side (theta0 < 0): the same period as +theta0"),
         ],
     ),
 ]

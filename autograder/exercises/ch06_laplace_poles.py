@@ -115,7 +115,11 @@ def _c(*values) -> np.ndarray:
 
 
 def _damping_args(rng):
-    zeta, wn = rng.uniform(0.02, 0.98), rng.uniform(0.2, 20.0)
+    """Mostly decaying pairs; some growing pairs (zeta < 0) and some real poles (zeta = +/- 1)."""
+    wn, u = rng.uniform(0.2, 20.0), rng.random()
+    if u < 0.15:
+        return (complex(wn * (1 if rng.random() < 0.3 else -1), 0.0),)
+    zeta = rng.uniform(-0.9, -0.05) if u < 0.35 else rng.uniform(0.02, 0.98)
     s = complex(-zeta * wn, wn * math.sqrt(1.0 - zeta**2))
     return (s if rng.random() < 0.5 else s.conjugate(),)
 
@@ -195,6 +199,7 @@ EXERCISES = [
             ((_c(0.0, 0.0),), "a double pole at the origin: 1/s^2 gives t"),
             ((np.roots([1.0, 0.0, 2.0, 0.0, 1.0]).astype(complex),),
              "the roots of (s^2 + 1)^2 as np.roots finds them: +/- i twice, with rounding"),
+            ((_c(2e-12 + 2j, 2e-12 - 2j, -1.0),), "+/- 2i with a rounding error of 2e-12: on the axis"),
             ((_c(-1.0, -1.0, -3 + 2j, -3 - 2j),), "a repeated pole in the left half-plane"),
             ((_c(0.001 + 5j, 0.001 - 5j, -1.0),), "a pair just right of the axis"),
             ((_c(0.5, -3.0),), "one pole in the right half-plane"),

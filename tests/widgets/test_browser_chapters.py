@@ -9,10 +9,29 @@ to ``artifacts/screenshots/``.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import pytest
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
+
+
+@pytest.fixture(autouse=True)
+def _fresh_workspace(lab_server):
+    """Start every test with no Lab tabs to restore.
+
+    Lab remembers the open notebooks in its workspace and reopens them on the next page: each one
+    would start a kernel of its own and, once autosaved, render widget outputs whose models died
+    with the previous kernel ("widget model not found" in the console).
+    """
+    def clear():
+        for f in Path(lab_server.workspaces_dir).glob("*"):
+            if f.is_file():
+                f.unlink()
+
+    clear()
+    yield
+    clear()
 
 
 def _text(page, css: str) -> str:
@@ -84,9 +103,17 @@ def test_pendulum_explorer(open_widget_notebook):
     # 95 degrees: 4 sqrt(l/g) K(sin^2(47.5 deg)) = 2.41738 s (the burst of key presses is throttled,
     # so wait for the last value rather than the first change).
     _wait_text_contains(page, ".dc-pendulum-readout", "2.41738")
+    bob = page.locator(".dc-pendulum-explorer .bqplot").first  # the swinging-bob figure (SVG)
+    bob_pixels = bob.screenshot()
     frame_before = _text(page, ".dc-pendulum-frame")
-    _press(page, "frame", times=3)
-    assert "t = 0.00 s" not in _wait_text_change(page, ".dc-pendulum-frame", frame_before)
+    _press(page, "frame", times=20)
+    # 200 frames span two periods, 2 x 2.41738 s: frame 20 is at 20/199 x 4.83477 s = 0.486 s.
+    _wait_text_contains(page, ".dc-pendulum-frame", "t = 0.49 s")
+    assert frame_before != _text(page, ".dc-pendulum-frame")
+    deadline = time.monotonic() + 20
+    while bob.screenshot() == bob_pixels:  # the bob has moved on screen
+        assert time.monotonic() < deadline, "the bob did not move"
+        time.sleep(0.25)
     page.shot("pendulum-after-keys")
     assert page.console_errors == []
 

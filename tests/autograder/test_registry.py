@@ -1,0 +1,118 @@
+"""The exercise registry: every declared exercise is complete, reproducible and consistent with its
+reference, and ``dyncourse exercises --json`` lists them all.
+
+Parametrised over :func:`autograder.registry.all_exercises`, so chapters declared later are covered.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+
+import numpy as np
+import pytest
+from fixture_course import run_cli
+
+import course
+from autograder.checks import case_spec
+from autograder.misconceptions import catalogue
+from autograder.registry import DEFAULT_RUBRIC, all_exercises, by_assignment, get
+
+EXERCISES = all_exercises()
+IDS = list(EXERCISES)
+SYLLABUS_ASSIGNMENTS = {"00-simulation", "01-coordinates", "02-rotations", "03-momentum", "04-rotating-frames",
+                        "05-euler-equations", "06-laplace-poles", "07-harmonic-response"}
+
+
+def _spec(cases) -> str:
+    return json.dumps([[case_spec(c.args), c.group, c.kind, c.label, c.options] for c in cases], sort_keys=True)
+
+
+def test_the_registry_is_not_empty_and_holds_the_pendulum():
+    assert {"pendulum_rhs", "pendulum_tension", "pendulum_period"} <= set(EXERCISES)
+
+
+@pytest.mark.parametrize("exercise_id", IDS)
+def test_reference_imports_from_a_chapter_module_not_a_tool(exercise_id):
+    ex = EXERCISES[exercise_id]
+    module, name = ex.reference.split(":")
+    assert module.startswith("course."), ex.reference
+    assert module.split(".", 1)[1] not in course.TOOL_MODULES  # tools are visible to students
+    fn = ex.reference_function
+    assert callable(fn) and fn.__module__ == module and fn.__name__ == name
+
+
+@pytest.mark.parametrize("exercise_id", IDS)
+def test_signature_matches_the_reference(exercise_id):
+    ex = EXERCISES[exercise_id]
+    params = inspect.signature(ex.reference_function).parameters.values()
+    positional = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    assert list(ex.arg_names) == positional
+    assert ex.signature.startswith(f"{ex.function}(")
+    assert ex.assignment in SYLLABUS_ASSIGNMENTS
+    assert ex.points > 0 and ex.description
+
+
+@pytest.mark.parametrize("exercise_id", IDS)
+def test_cases_are_deterministic_per_seed_and_differ_between_seeds(exercise_id):
+    ex = EXERCISES[exercise_id]
+    first, again, other = ex.make_cases(123), ex.make_cases(123), ex.make_cases(124)
+    assert _spec(first) == _spec(again)
+    sampled = [c for c in first if c.group == "sampled"]
+    assert sampled, "an exercise needs sampled cases"
+    assert _spec(first) != _spec(other)
+
+
+@pytest.mark.parametrize("exercise_id", IDS)
+def test_cases_fit_the_signature_and_the_rubric(exercise_id):
+    ex = EXERCISES[exercise_id]
+    cases = ex.make_cases(0)
+    for case in cases:
+        assert case.group in ex.rubric, case.group
+        if case.kind == "call":
+            assert len(case.args) == len(ex.arg_names), ex.describe_args(case)
+        elif case.kind == "trajectory":
+            t_span, z0, p, t_eval = case.args
+            assert len(t_span) == 2 and np.all(np.diff(t_eval) > 0) and isinstance(p, dict)
+            assert ex.trajectory_form is not None
+        else:
+            assert case.kind == "attributes" and all(isinstance(a, str) for a in case.args)
+    # inputs are plain data that survive the JSON trip into the sandbox
+    json.dumps([case_spec(c.args) for c in cases])
+
+
+def test_grade_ids_and_functions_are_unique_across_the_course():
+    ids = [ex.grade_id for ex in EXERCISES.values()]
+    assert len(ids) == len(set(ids))
+    assert [ex.function for ex in EXERCISES.values()] == IDS
+    assert all(get(i) is EXERCISES[i] for i in IDS)
+    assert sum(len(by_assignment(a)) for a in SYLLABUS_ASSIGNMENTS) == len(IDS)
+
+
+def test_get_names_the_known_exercises_when_asked_for_an_unknown_one():
+    with pytest.raises(KeyError, match="pendulum_rhs"):
+        get("pendulum_rsh")
+
+
+def test_default_rubric_is_the_documented_one():
+    assert DEFAULT_RUBRIC == {"sampled": 0.6, "edge": 0.1, "trajectory": 0.3, "attributes": 0.3}
+
+
+def test_exercises_json_lists_every_exercise():
+    rc, stdout, _ = run_cli(["exercises", "--json"])
+    assert rc == 0
+    listed = json.loads(stdout)
+    assert [e["id"] for e in listed] == IDS
+    known = catalogue()
+    for entry in listed:
+        ex = EXERCISES[entry["id"]]
+        assert entry["signature"] == ex.signature and entry["assignment"] == ex.assignment
+        assert entry["points"] == ex.points and entry["grade_id"] == f"test_{ex.function}"
+        assert entry["misconceptions"] == [m.name for m in known.get(ex.function, [])]
+        assert set(entry["groups"]) <= set(ex.rubric)
+
+
+def test_exercises_json_filters_by_assignment():
+    rc, stdout, _ = run_cli(["exercises", "--json", "--assignment", "00-simulation"])
+    assert rc == 0
+    assert [e["id"] for e in json.loads(stdout)] == [ex.id for ex in by_assignment("00-simulation")]
