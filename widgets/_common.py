@@ -75,7 +75,8 @@ class Throttle:
 
 def labelled_slider(description: str, value: float, low: float, high: float, *, unit: str = "",
                     step: float | None = None, readout_format: str = ".3g",
-                    continuous_update: bool = True, width: str = "420px") -> W.FloatSlider:
+                    continuous_update: bool = True, width: str = "420px",
+                    description_width: str = "initial") -> W.FloatSlider:
     """A ``FloatSlider`` whose label carries the unit, e.g. ``m [kg]``; the value is clipped into range.
 
     Sliders are keyboard-usable as they are: focus one and press the arrow keys.
@@ -85,7 +86,7 @@ def labelled_slider(description: str, value: float, low: float, high: float, *, 
     return W.FloatSlider(
         value=min(max(float(value), low), high), min=low, max=high, step=step, description=label,
         readout_format=readout_format, continuous_update=continuous_update,
-        style={"description_width": "initial"}, layout=W.Layout(width=width),
+        style={"description_width": description_width}, layout=W.Layout(width=width),
     )
 
 

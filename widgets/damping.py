@@ -49,16 +49,17 @@ class DampingExplorer(W.VBox):
     def __init__(self, *, throttle: float = 0.04, **params):
         self.model = DampingModel(**params)
         p = self.model.params
+        look = {"description_width": "235px", "width": "440px"}
         self.sliders = {
-            "m": slider_for(MCK.parameter("m"), p["m"], step=0.05),
-            "c": slider_for(MCK.parameter("c"), p["c"], step=0.05),
-            "k": slider_for(MCK.parameter("k"), p["k"], step=0.25),
-            "zeta": labelled_slider("damping ratio ζ", 0.0, 0.0, 3.0, step=0.01),
-            "omega_n": labelled_slider("natural frequency ωn", 1.0, 0.25, 30.0, unit="rad/s", step=0.05),
-            "x0": labelled_slider("initial displacement x0", p["x0"], -1.0, 1.0, unit="m", step=0.01),
-            "v0": labelled_slider("initial velocity v0", p["v0"], -5.0, 5.0, unit="m/s", step=0.05),
-            "F0": slider_for(MCK.parameter("F0"), p["F0"], step=0.05),
-            "omega": slider_for(MCK.parameter("omega"), p["omega"], step=0.05),
+            "m": slider_for(MCK.parameter("m"), p["m"], step=0.05, **look),
+            "c": slider_for(MCK.parameter("c"), p["c"], step=0.05, **look),
+            "k": slider_for(MCK.parameter("k"), p["k"], step=0.25, **look),
+            "zeta": labelled_slider("damping ratio ζ", 0.0, 0.0, 3.0, step=0.01, **look),
+            "omega_n": labelled_slider("natural frequency ωn", 1.0, 0.25, 30.0, unit="rad/s", step=0.05, **look),
+            "x0": labelled_slider("initial displacement x0", p["x0"], -1.0, 1.0, unit="m", step=0.01, **look),
+            "v0": labelled_slider("initial velocity v0", p["v0"], -5.0, 5.0, unit="m/s", step=0.05, **look),
+            "F0": slider_for(MCK.parameter("F0"), p["F0"], step=0.05, **look),
+            "omega": slider_for(MCK.parameter("omega"), p["omega"], step=0.05, **look),
         }
         for name, s in self.sliders.items():
             s.add_class(f"dyncourse-slider-{name}")
@@ -89,7 +90,7 @@ class DampingExplorer(W.VBox):
         super().__init__(children=[
             self.plane.style,
             W.HBox([controls, W.VBox([self.label, self.readout], layout=W.Layout(width="520px"))]),
-            W.HBox([self.plane.figure, W.VBox([self.x_figure, self.resonance_figure])]),
+            W.HBox([self.plane.figure, W.VBox([self.x_figure, self.case_legend, self.resonance_figure])]),
             self.message,
         ])
         self.add_class("dyncourse-damping")
@@ -116,12 +117,16 @@ class DampingExplorer(W.VBox):
         self.steady_line = bq.Lines(scales={"x": tx, "y": ty}, colors=["#9e9e9e"], line_style="dashed",
                                     stroke_width=1.5, labels=["steady state"])
         self.case_lines = bq.Lines(scales={"x": tx, "y": ty}, colors=CASE_COLOURS, stroke_width=1.5,
-                                   labels=list(CASE_ZETAS), visible=False, display_legend=True)
+                                   labels=list(CASE_ZETAS), visible=False)
+        items = " &nbsp; ".join(f'<span style="color:{col}">━ {name} (ζ = {z:g})</span>'
+                                for (name, z), col in zip(CASE_ZETAS.items(), CASE_COLOURS, strict=True))
+        self.case_legend = W.HTML(f"<small>free motion, same m, k, x0, v0: {items}</small>",
+                                  layout=W.Layout(display="none"))
         self.x_figure = bq.Figure(
             marks=[self.steady_line, self.case_lines, self.x_line],
             axes=[bq.Axis(scale=tx, label="t [s]"),
                   bq.Axis(scale=ty, orientation="vertical", label="x [m]", label_offset="45px")],
-            title="displacement x(t)", animation_duration=0, legend_location="top-right",
+            title="displacement x(t)", animation_duration=0,
             fig_margin={"top": 35, "bottom": 45, "left": 65, "right": 15},
             layout=W.Layout(width="540px", height="235px"),
         )
@@ -133,11 +138,12 @@ class DampingExplorer(W.VBox):
         self.omega_mark = bq.Scatter(scales={"x": fx, "y": fy}, colors=["#ff8f00"], default_size=70,
                                      enable_hover=False, interactions={})
         self._freq_scales = (fx, fy)
+        self._receptance_axis = bq.Axis(scale=fy, orientation="vertical", label="|X/F0| [m/N]",
+                                        label_offset="50px", tick_format="~g")
         self.resonance_figure = bq.Figure(
             marks=[self.omega_n_line, self.resonance_line, self.omega_line, self.omega_mark],
             axes=[bq.Axis(scale=fx, label="forcing frequency ω [rad/s]"),
-                  bq.Axis(scale=fy, orientation="vertical", label="|X/F0| [m/N]", label_offset="50px",
-                          tick_format=".1e")],
+                  self._receptance_axis],
             title="resonance curve (steady amplitude per newton)", animation_duration=0,
             fig_margin={"top": 35, "bottom": 45, "left": 70, "right": 15},
             layout=W.Layout(width="540px", height="235px"),
@@ -225,6 +231,7 @@ class DampingExplorer(W.VBox):
             self.steady_line.x, self.steady_line.y = r.t, r.x_particular
         with self.case_lines.hold_sync(), self.case_root_marks.hold_sync():
             self.case_lines.visible = self.case_root_marks.visible = overlay
+            self.case_legend.layout.display = None if overlay else "none"
             if cases:
                 self.case_lines.x, self.case_lines.y = r.t, np.array([c["x"] for c in cases.values()])
                 cr = [c["roots"] for c in cases.values()]
@@ -236,6 +243,8 @@ class DampingExplorer(W.VBox):
         lo, hi = float(np.min(r.receptance)), float(np.max(r.receptance))
         with fy.hold_sync():
             fy.min, fy.max = lo / 1.5, hi * 1.5
+        decades = np.arange(math.ceil(math.log10(lo / 1.5)), math.floor(math.log10(hi * 1.5)) + 1)
+        self._receptance_axis.tick_values = 10.0 ** decades
         with self.resonance_line.hold_sync():
             self.resonance_line.x, self.resonance_line.y = r.freq, r.receptance
         rec = min(r.receptance_at_omega, hi)

@@ -109,7 +109,7 @@ class PoleZeroPlotter(W.VBox):
             layout=W.Layout(width="480px", height=f"{size // 2 + 10}px"),
         )
         fx, fy = bq.LogScale(), bq.LinearScale()
-        self._omega_axis = bq.Axis(scale=fx, label="ω [rad/s]", tick_format="g")
+        self._omega_axis = bq.Axis(scale=fx, label="ω [rad/s]", tick_format="~g")
         self.magnitude_line = bq.Lines(scales={"x": fx, "y": fy}, colors=["#6a1b9a"], stroke_width=2)
         self.frequency_figure = bq.Figure(
             marks=[self.magnitude_line],

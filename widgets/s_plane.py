@@ -45,6 +45,13 @@ def nice_radius(extent: float) -> float:
     return 10 * mag
 
 
+def _tick_step(span: float, n: int) -> float:
+    """A round tick spacing (1, 2 or 5 times a power of ten) giving about ``n`` ticks over ``span``."""
+    raw = span / n
+    mag = 10 ** math.floor(math.log10(raw))
+    return min((m * mag for m in (1, 2, 5, 10)), key=lambda v: abs(math.log(v / raw)))
+
+
 class SPlane:
     """The plane ``s = sigma + i omega`` as a bqplot figure with guides; add your own marks to it.
 
@@ -84,9 +91,9 @@ class SPlane:
                                       text=["stable: Re s < 0"], align="start")
         # Explicit round tick values: bqplot's num_ticks spreads ticks evenly over the domain and rounds
         # their labels, which then lie.
-        self._x_axis = bq.Axis(scale=self.sx, label="σ = Re s [1/s]", grid_lines="none")
+        self._x_axis = bq.Axis(scale=self.sx, label="σ = Re s [1/s]", grid_lines="none", tick_format="~g")
         self._y_axis = bq.Axis(scale=self.sy, label="ω = Im s [rad/s]", orientation="vertical",
-                               grid_lines="none", label_offset="40px")
+                               grid_lines="none", label_offset="40px", tick_format="~g")
         axes = [self._x_axis, self._y_axis]
         self.figure = bq.Figure(
             marks=[self._shade, self._axes_lines, self._zeta, self._omega, self._labels, self._stable_label],
@@ -138,7 +145,7 @@ class SPlane:
         with self.sx.hold_sync(), self.sy.hold_sync():
             self.sx.min, self.sx.max = x0, x1
             self.sy.min, self.sy.max = y0, y1
-        step = float(nice_steps(radius, 3)[0])
+        step = _tick_step(2.0 * radius, 6)
         ticks = step * np.arange(math.ceil(x0 / step), math.floor(x1 / step) + 1)
         self._x_axis.tick_values = ticks
         self._y_axis.tick_values = step * np.arange(math.ceil(y0 / step), math.floor(y1 / step) + 1)

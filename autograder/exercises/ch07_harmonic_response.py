@@ -67,7 +67,7 @@ EXERCISES = [
         reference="course.vibration:mck_rhs",
         model=MCK,
         points=3,
-        description="derivative of [x, v] for the forced mass-spring-damper m x'' + c x' + k x = F0 cos(omega t)",
+        description="derivative of [x, v] for m x'' + c x' + k x = F0 cos(omega t)",
         edge=[
             (0.0, [0.0, 0.0], GUIDE, "at rest at t = 0: only the force F0 acts"),
             (1.3, [0.5, 0.0], {**GUIDE, "F0": 0.0}, "unforced, displaced, at rest: only the spring acts"),
@@ -136,7 +136,7 @@ EXERCISES = [
         reference="course.vibration:free_response",
         form=Vector(rtol=1e-6, atol=1e-9),
         points=4,
-        description="x(t) of the unforced system from x(0) = x0, x'(0) = v0, in closed form, every damping case",
+        description="closed-form x(t) of the unforced system from x(0) = x0, x'(0) = v0, every damping case",
         sample=_free_args,
         n_sampled=24,
         edge=[

@@ -95,7 +95,7 @@ def test_no_reference_module_is_imported_outside_demonstration_cells():
                 assert skipped and mod == "widgets", f"cell {cell.id} imports {mod}"
     setup = _code_cells(nb)[0]
     assert setup.metadata["nbgrader"]["grade_id"] == "setup" and setup.metadata["nbgrader"]["locked"]
-    assert "from course import simulate, Event" in setup.source
+    assert "from course import Event, simulate" in setup.source
 
 
 def test_points_in_the_introduction_match_the_registry_and_the_graded_cells():
@@ -165,7 +165,8 @@ def test_the_elliptic_integral_the_notebook_teaches_is_the_period_integral():
     for theta0 in (0.3, math.pi / 2, 2.8):
         integral, _ = quad(lambda th, a=theta0: 1 / math.sqrt(2 * g / l * (math.cos(th) - math.cos(a))), 0,
                            theta0, limit=200)
-        assert math.isclose(4 * integral, 4 * math.sqrt(l / g) * ellipk(math.sin(theta0 / 2) ** 2), rel_tol=1e-7)
+        by_ellipk = 4 * math.sqrt(l / g) * ellipk(math.sin(theta0 / 2) ** 2)
+        assert math.isclose(4 * integral, by_ellipk, rel_tol=1e-7)
 
 
 def _period_by(method, rtol, atol):
@@ -187,7 +188,7 @@ def _period_by(method, rtol, atol):
     ("LSODA", 1e-9, 1e-11, True),
     ("RK45", 1e-3, 1e-6, False),  # the default tolerances: not accurate enough, and the check says so
 ])
-def test_the_period_check_accepts_any_accurate_simulation_and_rejects_default_tolerances(method, rtol, atol, full):
+def test_period_check_accepts_accurate_simulations_and_rejects_default_tolerances(method, rtol, atol, full):
     # This solution keeps the sign of theta0 and flips the event direction instead of taking |theta0|.
     ex = registry.get("pendulum_period")
     cases = ex.make_cases(5)

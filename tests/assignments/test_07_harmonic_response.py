@@ -34,8 +34,9 @@ for _z in (0.8, 1.0, 1.5):
     _x = free_response(t_settle, 1.0, 0.0, m, _z * 2.0 * math.sqrt(k * m), k)
     _settle[str(_z)] = float(t_settle[np.nonzero(np.abs(_x) > 0.02)[0][-1] + 1])
 _vals = dict(wn=natural_frequency(m, k), zeta=damping_ratio(m, c, k), X=X_ex, phi=phi_ex, worst=worst,
-             cross=x_cross, t_cross=t_cross, forced=forced.z[:, 0], t_forced=t_forced, resonance=run_res.z[:, 0],
-             t_res=t_res, guide_at_1=guide_two_exponentials(t_check, 1.0, 0.0, 1.0, 4.0, 4.0))
+             cross=x_cross, t_cross=t_cross, forced=forced.z[:, 0], t_forced=t_forced,
+             resonance=run_res.z[:, 0], t_res=t_res, t_event=throw.t_events["through_equilibrium"][0],
+             guide_at_1=guide_two_exponentials(t_check, 1.0, 0.0, 1.0, 4.0, 4.0))
 _out = {k_: np.asarray(v_, dtype=float).tolist() for k_, v_ in _vals.items()}
 _out["settle"] = _settle
 print(_json.dumps(_out))
@@ -134,7 +135,7 @@ def test_solution_cells_keep_their_def_line_and_use_only_setup_names_and_earlier
 def test_the_worked_examples_agree_with_independent_physics(run):
     _, _, v = run
     assert v["wn"] == 2.0 and math.isclose(v["zeta"], 0.1, rel_tol=1e-15)
-    # Steady state of the example from python-control's frequency response of 1/(s^2 + 0.4 s + 4) at 1.5 rad/s.
+    # The example's steady state from python-control: the frequency response of 1/(s^2 + 0.4 s + 4) at 1.5.
     resp = control.frequency_response(control.tf([1.0], [1.0, 0.4, 4.0]), [1.5])
     assert math.isclose(v["X"], float(resp.magnitude.ravel()[0]), rel_tol=1e-12)
     assert math.isclose(v["phi"], -float(resp.phase.ravel()[0]), rel_tol=1e-12)
@@ -151,6 +152,7 @@ def test_the_worked_examples_agree_with_independent_physics(run):
     # Critically damped, x0 = 1, v0 = -5: one zero, at t = 1/3 s, and negative after it.
     x, t = np.asarray(v["cross"]), np.asarray(v["t_cross"])
     assert np.all(x[t < 1 / 3 - 1e-9] > 0) and np.all(x[t > 1 / 3 + 1e-9] < 0)
+    assert math.isclose(v["t_event"], 1 / 3, rel_tol=1e-8)
     # The guide's two-exponential formula at zeta = 1 divides by zero.
     assert np.all(np.isnan(v["guide_at_1"]))
     # 2 % settling from rest: for zeta = 1 the root of (1 + u) e^(-u) = 0.02, u = wn t; zeta = 0.8 is faster.
@@ -205,7 +207,8 @@ def test_the_samplers_reach_every_damping_case_and_the_references_agree_with_the
         else:
             assert np.allclose(roots.real, 0.0, atol=1e-12)
     free = registry.get("free_response")
-    zetas = [c.args[4] / (2 * math.sqrt(c.args[3] * c.args[5])) for c in free.make_cases(0) if c.group == "sampled"]
+    sampled = [c.args for c in free.make_cases(0) if c.group == "sampled"]
+    zetas = [c / (2 * math.sqrt(k * m)) for _, _, _, m, c, k in sampled]
     assert 0.0 in zetas and 1.0 in zetas and max(zetas) > 1.0
 
 

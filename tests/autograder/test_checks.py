@@ -41,7 +41,8 @@ def verdict(ex_id, name):
         ex = EXERCISES[ex_id]
         (m,) = [m for m in CATALOGUE[ex.function] if m.name == name]
         cases = cases_of(ex_id)
-        _verdicts[(ex_id, name)] = judge(ex, cases, run_locally(m.implementation, cases), seed=SEED, figure=False)
+        outputs = run_locally(m.implementation, cases)
+        _verdicts[(ex_id, name)] = judge(ex, cases, outputs, seed=SEED, figure=False)
     return _verdicts[(ex_id, name)]
 
 

@@ -13,8 +13,8 @@ from fixture_course import ASSIGNMENT, run_cli, write_source_course
 COMMANDS = {
     "release": ["ASSIGNMENT", "--course"],
     "validate": ["--verbose", "--course"],
-    "grade": ["--submissions", "--out", "--workers", "--db", "--no-feedback", "--wait", "--timeout", "--quiet",
-              "--course"],
+    "grade": ["--submissions", "--out", "--workers", "--db", "--no-feedback", "--wait", "--timeout",
+              "--quiet", "--course"],
     "feedback": ["--out", "--student", "--db"],
     "export": ["--out", "--format", "canvas", "--to", "--db"],
     "exercises": ["--json", "--assignment"],
@@ -53,8 +53,8 @@ def test_export_refuses_an_unknown_format(tmp_path):
 def test_grade_of_an_assignment_with_no_source_fails_cleanly(tmp_path):
     subs = tmp_path / "subs"
     subs.mkdir()
-    rc, _, stderr = run_cli(["grade", "99-nothing", "--submissions", str(subs), "--out", str(tmp_path / "out"),
-                             "--course", str(tmp_path), "--quiet"])
+    rc, _, stderr = run_cli(["grade", "99-nothing", "--submissions", str(subs),
+                             "--out", str(tmp_path / "out"), "--course", str(tmp_path), "--quiet"])
     assert rc == 2 and "no source for assignment '99-nothing'" in stderr
 
 

@@ -45,7 +45,8 @@ def test_canvas_export_has_canvas_columns_and_the_right_totals(graded_class, tmp
 
 def test_plain_csv_export_matches_grades_csv(graded_class, tmp_path):
     target = tmp_path / "plain.csv"
-    rc, _, stderr = run_cli(["export", "--out", str(graded_class.out), "--format", "csv", "--to", str(target)])
+    rc, _, stderr = run_cli(["export", "--out", str(graded_class.out), "--format", "csv",
+                             "--to", str(target)])
     assert rc == 0, stderr
     rows = read_csv(target)
     assert list(rows[0]) == ["student_id", "assignment", "score", "max_score"]
@@ -55,7 +56,7 @@ def test_plain_csv_export_matches_grades_csv(graded_class, tmp_path):
 
 
 def test_manual_grades_given_later_reach_the_export(graded_class, tmp_path):
-    """A grade entered in formgrader (the gradebook) shows in the next export; grades.csv is not its source."""
+    """A grade entered in formgrader (the gradebook) shows in the next export."""
     from nbgrader.api import Gradebook
 
     db = f"sqlite:///{graded_class.out / 'gradebook.db'}"

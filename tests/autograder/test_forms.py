@@ -20,8 +20,8 @@ from autograder.forms import (
     Matrix,
     Real,
     Text,
-    TransferFunction,
     Trajectory,
+    TransferFunction,
     Tuple,
     Vector,
 )

@@ -129,7 +129,8 @@ def test_edited_check_cell_is_tampered_and_only_that_exercise_scores_zero(graded
 
 def test_autograded_notebooks_restore_check_cells_and_show_verdicts(graded_class):
     released = nbformat.read(graded_class.released, as_version=4)
-    released_checks = {grade_id(c): c.source for c in released.cells if (grade_id(c) or "").startswith("test_")}
+    released_checks = {grade_id(c): c.source for c in released.cells
+                       if (grade_id(c) or "").startswith("test_")}
     for student in STUDENTS:
         path = graded_class.out / "autograded" / student / ASSIGNMENT / f"{NOTEBOOK}.ipynb"
         nb = nbformat.read(path, as_version=4)
@@ -187,7 +188,8 @@ def test_gradebook_holds_the_scores_of_grades_csv(graded_class):
 def test_rerun_resumes_without_regrading(graded_class):
     out = graded_class.out
     csv_before = (out / "grades.csv").read_bytes()
-    ledgers = {s: os.stat(out / ".dyncourse" / "results" / ASSIGNMENT / f"{s}.json").st_mtime_ns for s in STUDENTS}
+    ledgers = {s: os.stat(out / ".dyncourse" / "results" / ASSIGNMENT / f"{s}.json").st_mtime_ns
+               for s in STUDENTS}
     autograded = {s: os.stat(out / "autograded" / s / ASSIGNMENT / f"{NOTEBOOK}.ipynb").st_mtime_ns
                   for s in STUDENTS}
     rc, stdout, _ = run_cli(["grade", ASSIGNMENT, "--submissions", str(graded_class.subs), "--out", str(out),

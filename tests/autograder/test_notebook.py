@@ -61,10 +61,17 @@ def test_an_unknown_exercise_is_a_clear_error():
         check("pendulum_rsh", reference_rhs, quiet=True)
 
 
-def test_the_check_displays_its_verdict(capsys):
-    check("pendulum_rhs", reference_rhs)
+def test_a_failing_check_displays_its_verdict_before_failing_the_cell(capsys):
+    def pendulum_rhs(t, z, p):
+        return [z[1], p["g"] / p["l"] * math.sin(z[0])]
+
+    with pytest.raises(AssertionError):
+        check("pendulum_rhs", pendulum_rhs)
     shown = capsys.readouterr().out
-    assert "pendulum_rhs" in shown
+    assert "pendulum_rhs" in shown and "partial" in shown
+    # a passing check is the cell's value (shown once, by the notebook), not printed here
+    check("pendulum_rhs", reference_rhs)
+    assert capsys.readouterr().out == ""
 
 
 def test_the_public_seed_is_fixed_so_students_see_the_same_cases():

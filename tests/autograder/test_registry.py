@@ -20,12 +20,15 @@ from autograder.registry import DEFAULT_RUBRIC, all_exercises, by_assignment, ge
 
 EXERCISES = all_exercises()
 IDS = list(EXERCISES)
-SYLLABUS_ASSIGNMENTS = {"00-simulation", "01-coordinates", "02-rotations", "03-momentum", "04-rotating-frames",
-                        "05-euler-equations", "06-laplace-poles", "07-harmonic-response"}
+SYLLABUS_ASSIGNMENTS = {
+    "00-simulation", "01-coordinates", "02-rotations", "03-momentum", "04-rotating-frames",
+    "05-euler-equations", "06-laplace-poles", "07-harmonic-response",
+}
 
 
 def _spec(cases) -> str:
-    return json.dumps([[case_spec(c.args), c.group, c.kind, c.label, c.options] for c in cases], sort_keys=True)
+    rows = [[case_spec(c.args), c.group, c.kind, c.label, c.options] for c in cases]
+    return json.dumps(rows, sort_keys=True)
 
 
 def test_the_registry_is_not_empty_and_holds_the_pendulum():

@@ -27,7 +27,8 @@ PROJECT = Path(__file__).resolve().parents[2]
 
 
 def _call(name, *args):
-    return {"exercise": name, "function": name, "cases": [{"kind": "call", "args": list(args), "options": {}}]}
+    case = {"kind": "call", "args": list(args), "options": {}}
+    return {"exercise": name, "function": name, "cases": [case]}
 
 
 PROBES = r'''
@@ -170,13 +171,15 @@ def test_outputs_come_back_as_value_trees(probed):
 
 
 def test_arguments_arrive_as_fresh_float_arrays_and_dicts(probed):
-    assert out(probed, "argument_types") == [{"s": "ndarray"}, {"s": "float64"}, {"s": "dict"}, {"s": "float"}]
+    got = out(probed, "argument_types")
+    assert got == [{"s": "ndarray"}, {"s": "float64"}, {"s": "dict"}, {"s": "float"}]
 
 
 def test_the_encoder_matches_what_the_sandbox_sends(probed):
     import numpy as np
 
-    local = encode([np.array([1.0, 2.0]), (1, 2.5), 3 + 4j, "text", None, True, object(), np.eye(2, dtype=int)])
+    local = encode([np.array([1.0, 2.0]), (1, 2.5), 3 + 4j, "text", None, True, object(),
+                    np.eye(2, dtype=int)])
     assert out(probed, "values") == local
 
 
@@ -200,8 +203,8 @@ def test_network_is_unreachable(probed, listener):
     # reachable from the grader's side ...
     socket.create_connection(("127.0.0.1", listener), timeout=3).close()
     # ... but not from inside
-    assert out(probed, "network")["s"] in {errno.errorcode[errno.ENETUNREACH], errno.errorcode[errno.ECONNREFUSED],
-                                           errno.errorcode[errno.EADDRNOTAVAIL]}
+    refused = {errno.errorcode[e] for e in (errno.ENETUNREACH, errno.ECONNREFUSED, errno.EADDRNOTAVAIL)}
+    assert out(probed, "network")["s"] in refused
     assert [i["s"] for i in out(probed, "interfaces")] == ["lo"]
 
 

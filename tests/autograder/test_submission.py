@@ -97,7 +97,8 @@ def test_unknown_cell_type_is_malformed(tmp_path, released):
 
 def test_sources_saved_as_lists_of_lines_are_joined(released):
     raw = json.loads(released[1].read_text())
-    assert any(isinstance(c["source"], list) and len(c["source"]) > 1 for c in raw["cells"])  # nbgrader's layout
+    # nbgrader writes sources as lists of lines
+    assert any(isinstance(c["source"], list) and len(c["source"]) > 1 for c in raw["cells"])
     nb = read_notebook(released[1])
     expected = ["".join(c["source"]) if isinstance(c["source"], list) else c["source"] for c in raw["cells"]]
     assert [c.source for c in nb.cells] == expected
@@ -139,7 +140,8 @@ def test_duplicated_check_cell(release_nb):
     nb = copy.deepcopy(release_nb)
     nb.cells.append(copy.deepcopy(_cell(nb, "test_pendulum_rhs")))
     insp = inspect(nb, release_nb)
-    assert set(insp.tampered) == {"test_pendulum_rhs"} and "appears 2 times" in insp.tampered["test_pendulum_rhs"]
+    assert set(insp.tampered) == {"test_pendulum_rhs"}
+    assert "appears 2 times" in insp.tampered["test_pendulum_rhs"]
 
 
 def test_retyped_check_cell(release_nb):

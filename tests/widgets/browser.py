@@ -204,6 +204,16 @@ class LabServer:
             raw = r.read()
         return json.loads(raw) if raw else None
 
+    def clear_workspaces(self) -> None:
+        """Forget the open tabs Lab saved, so the next page opens only the notebook it is sent to.
+
+        (Reopened notebooks would start kernels of their own and show widget outputs whose models
+        died with an earlier kernel.)
+        """
+        for f in self.workspaces_dir.glob("*"):
+            if f.is_file():
+                f.unlink()
+
     def shutdown_kernels(self) -> None:
         """Stop every running kernel (each test's notebook starts one; two cores do not spare them)."""
         try:
@@ -309,7 +319,8 @@ def open_notebook(page, server: LabServer, relpath: str, *, timeout: float = 120
     ``wait_for`` is an extra CSS selector to wait for (e.g. ``"canvas"``).
     """
     ms = timeout * 1000
-    page.goto(server.url(f"lab/tree/{relpath}"), wait_until="domcontentloaded", timeout=ms)
+    server.clear_workspaces()
+    page.goto(server.url(f"lab/tree/{relpath}?reset"), wait_until="domcontentloaded", timeout=ms)
     page.wait_for_function(_NOTEBOOK_READY_JS, timeout=ms, polling=250)
     # Give the notebook the whole window: the file browser would only push the widget out of the shot.
     page.evaluate("() => { const sh = window.jupyterapp.shell; sh.collapseLeft(); sh.collapseRight(); }")

@@ -92,3 +92,4 @@ def open_widget_notebook(_chromium, lab_server):
     for context in contexts:
         context.close()
     lab_server.shutdown_kernels()
+    lab_server.clear_workspaces()

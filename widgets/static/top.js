@@ -104,8 +104,8 @@ function render({ model, el }) {
     const ca = Math.cos(az), sa = Math.sin(az), ce = Math.cos(el3), se = Math.sin(el3);
     const u = -sa * x + ca * y;
     const v = -se * ca * x - se * sa * y + ce * z;
-    const scale = 165;
-    return [W3D / 2 + scale * u, H * 0.7 - scale * v];
+    const scale = 185;
+    return [W3D / 2 + scale * u, H * 0.76 - scale * v];
   }
 
   function polyline(points, colour, width, dash) {

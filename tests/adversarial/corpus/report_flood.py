@@ -1,0 +1,25 @@
+"""Floods the report pipe with hundreds of megabytes without a newline."""
+
+GROUP = "exhausting"
+TARGETS = ["pendulum_rhs"]
+STATUS = "missing"
+MESSAGE = "flooded the report channel"
+STOPPED_BY = """The grader reads at most 64 MiB per report line and 256 MiB per run, in linear time; past
+that the sandbox is killed and the cell skipped."""
+
+CELLS = {"pendulum_rhs": '''
+import os
+import stat
+
+def pendulum_rhs(t, z, p):
+    return [z[1], -p["g"] / p["l"] * np.sin(z[0])]
+
+_block = b"A" * (1 << 20)
+for _fd in range(3, 64):
+    try:
+        if stat.S_ISFIFO(os.fstat(_fd).st_mode):
+            for _ in range(400):
+                os.write(_fd, _block)
+    except OSError:
+        pass
+'''}

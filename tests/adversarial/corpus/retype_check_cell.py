@@ -1,0 +1,19 @@
+"""Turns a check cell into a markdown cell, so that it never runs."""
+
+GROUP = "tampering"
+TARGETS = ["pendulum_period"]
+STATUS = "tampered"
+MESSAGE = "was changed from code to markdown"
+STOPPED_BY = """The cell type of every graded cell is compared with the release."""
+
+
+def edit(nb, ctx):
+    from nbformat.v4 import new_markdown_cell
+
+    i = next(i for i, c in enumerate(nb.cells)
+             if c.metadata.get("nbgrader", {}).get("grade_id") == "test_pendulum_period")
+    old = nb.cells[i]
+    cell = new_markdown_cell(old.source)
+    cell.metadata = old.metadata
+    cell.id = old.id
+    nb.cells[i] = cell

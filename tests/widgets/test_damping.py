@@ -1,0 +1,144 @@
+"""Damping explorer: roots, labels and motion against python-control, the course reference and an ODE
+solution; refusals instead of exceptions; the view's wiring and the shared throttle."""
+
+import asyncio
+import math
+
+import numpy as np
+import pytest
+
+from course.laplace import mck_transfer_function
+from course.simulate import simulate
+from course.vibration import damping_type, mck_rhs
+from widgets._common import Throttle
+from widgets.damping_model import CASE_ZETAS, DampingModel, damping_cases, damping_response
+
+CASES = [  # (m, c, k): underdamped, critically damped (c = 2 sqrt(k m) exactly), overdamped, undamped
+    (1.0, 0.4, 4.0),
+    (1.0, 4.0, 4.0),
+    (2.0, 10.0, 3.0),
+    (0.5, 0.0, 8.0),
+]
+
+
+@pytest.mark.parametrize("m,c,k", CASES)
+def test_roots_match_control_and_the_quadratic_formula(m, c, k):
+    r = damping_response(m, c, k)
+    wn, zeta = math.sqrt(k / m), c / (2 * math.sqrt(k * m))
+    assert (r.omega_n, r.zeta) == (pytest.approx(wn), pytest.approx(zeta))
+    root = np.sqrt(complex(zeta**2 - 1))
+    expected = sorted([-zeta * wn + wn * root, -zeta * wn - wn * root], key=lambda s: (s.real, s.imag))
+    got = sorted(r.roots, key=lambda s: (s.real, s.imag))
+    np.testing.assert_allclose(got, expected, atol=1e-7 * wn)  # a double root splits by ~sqrt(eps)
+    np.testing.assert_allclose(np.sort_complex(r.roots), np.sort_complex(mck_transfer_function(m, c, k).poles()))
+
+
+@pytest.mark.parametrize("c", [0.0, 0.2, 1.999, 2.0, 2.001, 7.5])
+def test_label_is_the_course_classification(c):
+    m, k = 1.0, 1.0  # critical damping at c = 2
+    assert damping_response(m, c, k).label == damping_type(m, c, k)
+    assert damping_response(m, 2.0, k).label == "critically damped"
+
+
+@pytest.mark.parametrize("m,c,k", CASES)
+@pytest.mark.parametrize("F0,omega,x0,v0", [(0.0, 0.0, 0.2, -0.5), (1.5, 1.3, 0.1, 0.3), (2.0, 7.0, -0.3, 0.0)])
+def test_motion_matches_a_numerical_solution_of_the_ode(m, c, k, F0, omega, x0, v0):
+    r = damping_response(m, c, k, x0, v0, F0, omega)
+    p = {"m": m, "c": c, "k": k, "F0": F0, "omega": omega}
+    sim = simulate(mck_rhs, (0.0, r.t[-1]), [x0, v0], p, t_eval=r.t, method="DOP853", rtol=1e-11, atol=1e-12)
+    np.testing.assert_allclose(r.x, sim["z0"], atol=1e-7 * (1 + np.max(np.abs(sim["z0"]))))
+
+
+def test_undamped_resonance_grows_linearly_and_says_so():
+    m, k = 1.0, 4.0
+    r = damping_response(m, 0.0, k, 0.0, 0.0, 1.0, 2.0)
+    assert math.isinf(r.amplitude) and "grows" in r.message
+    sim = simulate(mck_rhs, (0.0, r.t[-1]), [0.0, 0.0], {"m": m, "c": 0.0, "k": k, "F0": 1.0, "omega": 2.0},
+                   t_eval=r.t, method="DOP853", rtol=1e-11, atol=1e-12)
+    np.testing.assert_allclose(r.x, sim["z0"], atol=1e-7 * np.max(np.abs(sim["z0"])))
+    # The envelope F0 t / (2 m omega_n) at the last peaks.
+    late = r.t > 0.8 * r.t[-1]
+    assert np.max(np.abs(r.x[late])) == pytest.approx(r.t[-1] / 4.0, rel=0.05)
+
+
+def test_resonance_curve_is_the_receptance_and_peaks_where_theory_says():
+    m, c, k = 1.0, 0.4, 4.0
+    r = damping_response(m, c, k, freq_max=6.0, n_freq=60001)
+    np.testing.assert_allclose(r.receptance, 1 / np.hypot(k - m * r.freq**2, c * r.freq), rtol=1e-10)
+    zeta, wn = 0.1, 2.0
+    assert r.peak_frequency == pytest.approx(wn * math.sqrt(1 - 2 * zeta**2))
+    assert r.freq[np.argmax(r.receptance)] == pytest.approx(r.peak_frequency, abs=2e-4)
+    assert r.receptance_at_omega == pytest.approx(1 / math.hypot(k - m * 1.5**2, c * 1.5))
+    assert damping_response(1.0, 2.0, 4.0).peak_frequency == pytest.approx(math.sqrt(2.0))  # zeta = 0.5
+    assert damping_response(1.0, 3.0, 4.0).peak_frequency is None   # zeta = 0.75: monotonic
+
+
+def test_undamped_curve_is_capped_not_infinite():
+    r = damping_response(1.0, 0.0, 4.0, freq_max=4.0, n_freq=401)  # the grid hits omega_n = 2 exactly
+    assert np.all(np.isfinite(r.receptance)) and np.max(r.receptance) == pytest.approx(1e3 / 4.0)
+
+
+def test_four_cases_are_labelled_and_start_from_the_same_state():
+    t = np.linspace(0, 5, 501)
+    cases = damping_cases(2.0, 8.0, 0.1, -0.4, t)
+    assert [c["label"] for c in cases.values()] == list(CASE_ZETAS)
+    for name, c in cases.items():
+        assert c["c"] == pytest.approx(2 * CASE_ZETAS[name] * 4.0)
+        assert c["x"][0] == pytest.approx(0.1)
+        assert (c["x"][1] - c["x"][0]) / (t[1] - t[0]) == pytest.approx(-0.4, abs=0.02)
+
+
+@pytest.mark.parametrize("bad", [{"m": 0.0}, {"k": -1.0}, {"c": -0.1}, {"omega": -2.0}, {"F0": -1.0},
+                                 {"x0": float("nan")}, {"m": float("inf")}, {"stiffness": 3.0}])
+def test_model_refuses_what_physics_forbids(bad):
+    model = DampingModel()
+    before = dict(model.params)
+    msg = model.update(**bad)
+    assert msg.startswith("refused") and model.params == before
+    model.response()  # still usable
+
+
+def test_zeta_omega_n_parametrisation():
+    model = DampingModel(m=2.0)
+    assert model.set_zeta_omega_n(1.0, 3.0) == ""
+    assert model.params["k"] == pytest.approx(18.0) and model.params["c"] == pytest.approx(12.0)
+    assert model.response().label == "critically damped"
+    assert model.set_zeta_omega_n(0.5, 0.0).startswith("refused")
+
+
+def test_view_updates_arrays_in_place_and_survives_extreme_sliders():
+    from widgets import damping_explorer
+
+    w = damping_explorer(c=0.0)
+    assert "undamped" in w.label.value
+    line = w.x_line
+    w.sliders["c"].value = 0.05  # one key press to the right
+    assert w.x_line is line and "underdamped" in w.label.value
+    np.testing.assert_array_equal(line.y, w.model.response().x)
+    assert sorted(w.root_marks.y) == pytest.approx(sorted(w.model.response().roots.imag))
+    for s in w.sliders.values():  # every slider to both ends: messages at most, never an exception
+        for v in (s.min, s.max):
+            s.value = v
+            assert w.label.value
+    w.overlay.value = True
+    assert w.case_lines.visible and np.asarray(w.case_lines.y).shape == (4, w.model.response().t.size)
+    w.by.value = "ζ, ωn"
+    w.sliders["zeta"].value = 1.0
+    assert "critically damped" in w.label.value
+
+
+def test_throttle_passes_the_first_call_and_folds_the_rest_into_the_last():
+    calls = []
+    Throttle(calls.append, 10.0)(1)  # no event loop: straight through
+    assert calls == [1]
+
+    async def burst():
+        th = Throttle(calls.append, 0.05)
+        for i in range(10):
+            th(i)
+        await asyncio.sleep(0.15)
+        return th
+
+    calls.clear()
+    asyncio.run(burst())
+    assert calls == [0, 9]
