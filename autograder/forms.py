@@ -431,6 +431,9 @@ class Tuple(Form):
         return f"a tuple of {len(self.parts)} ({inner})"
 
     def read(self, tree, what="the result"):
+        if (isinstance(tree, dict) and tree.get("dtype") == "f" and tree.get("shape") == [len(self.parts)]
+                and all(isinstance(p, Real) for p in self.parts)):
+            tree = [{"f": x} for x in tree["a"]]  # an ndarray of the right length is as good as a tuple
         if not isinstance(tree, list) or len(tree) != len(self.parts):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
         return tuple(

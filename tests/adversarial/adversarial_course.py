@@ -232,7 +232,7 @@ class Technique:
             if hasattr(module, "edit"):
                 module.edit(nb, ctx)
 
-        functions = {**GOOD, **{fn: STUB_DEF[fn] for fn in self.targets}, **self.sources(ctx)}
+        functions = {**GOOD, **{fn: STUB_DEF[fn] for fn in self.targets if fn in STUB_DEF}, **self.sources(ctx)}
         return derive(released_nb, folder, functions=functions, edit=edit)
 
 
@@ -337,7 +337,8 @@ def sandbox_processes() -> list[str]:
             continue
         if (uid in SANDBOX_UIDS or uid == 65534) and state != "Z":
             with open(f"/proc/{entry}/cmdline", "rb") as fh:
-                found.append(f"{entry} uid={uid}: {fh.read().replace(b'\0', b' ').decode(errors='replace')}")
+                cmdline = fh.read().replace(b"\0", b" ").decode(errors="replace")
+            found.append(f"{entry} uid={uid}: {cmdline}")
     return found
 
 

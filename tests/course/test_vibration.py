@@ -318,3 +318,27 @@ def test_every_misconception_is_distinguishable():
     for mc in (wrong.steady_arctan, wrong.steady_no_damping, wrong.steady_static):
         args = (M, 0.8, K, 1.5, 2.6)
         assert not np.allclose(mc(*args), steady_state_amplitude_phase(*args), rtol=1e-3), mc.name
+
+
+def _settling_time(zeta, band=0.02, wn=1.0):
+    """Last time |x| leaves the band, for a release from rest at x0 = 1 (dense grid, then bisection)."""
+    from scipy.optimize import brentq
+
+    from course.vibration import free_response
+
+    m, k = 1.0, wn**2
+    c = 2.0 * zeta * math.sqrt(k * m)
+    t = np.linspace(0.0, 30.0, 30001)
+    x = np.asarray(free_response(t, 1.0, 0.0, m, c, k))
+    outside = np.nonzero(np.abs(x) > band)[0]
+    i = outside[-1]
+    return brentq(lambda s: abs(float(free_response(np.array([s]), 1.0, 0.0, m, c, k)[0])) - band, t[i], t[i + 1])
+
+
+def test_critical_damping_is_not_the_fastest_to_settle():
+    # Errata vibration:3 -- a slightly underdamped system enters the 2 % band first.
+    t_under, t_crit = _settling_time(0.8), _settling_time(1.0)
+    assert t_under < t_crit
+    # Hand check at zeta = 1: (1 + t) e^(-t) = 0.02 at t ~ 5.834.
+    assert t_crit == pytest.approx(5.8339, abs=1e-3)
+    assert 3.0 < t_under < 4.5

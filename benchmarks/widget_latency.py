@@ -1,0 +1,224 @@
+"""How quickly the flagship widgets answer, against a naive interact + matplotlib replot.
+
+For the pole-zero plotter and the damping explorer: the time from a parameter change (a pole dragged, a
+slider moved) to the view's traits holding the new arrays, measured in Python without a browser; the
+same for the usual quick solution, ``ipywidgets.interactive`` calling a function that clears a
+matplotlib figure, plots the same three panels again from the same model and renders it
+(``fig.canvas.draw()``, Agg).  Goals: a median of 20 ms or less, and at least 5 times faster than the
+baseline.  Both sides compute the same physics, so the ratio measures the view.
+
+For the top animator: frames per second of the browser-side playback in headless Chromium over about
+three seconds (goal: 30 or more), measured by counting canvas redraws; skipped without Chromium.
+
+The latency runs are repeated with OpenBLAS limited to one thread: python-control's time responses
+are tiny matrix exponentials, for which extra BLAS threads only add hand-over cost, and on a busy
+machine that cost dominates.
+
+Usage: ``python benchmarks/widget_latency.py [--samples N] [--no-browser]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+GOAL_MS, GOAL_RATIO, GOAL_FPS = 20.0, 5.0, 30.0
+
+
+def _stats(samples):
+    import numpy as np
+
+    a = np.asarray(samples) * 1e3
+    return float(np.median(a)), float(np.percentile(a, 95))
+
+
+def _baseline_figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt.figure(figsize=(11, 4), dpi=100)
+
+
+def bench_pole_zero(n: int) -> dict:
+    import ipywidgets as W
+    import numpy as np
+
+    from widgets import pole_zero_plotter
+    from widgets.pole_zero_model import PoleZeroModel, s_plane_guides
+
+    w = pole_zero_plotter()
+    pair = next(i for i, e in enumerate(w.model.poles) if e.pair)
+    path = [-2.0 + 0.8 * np.cos(a) + 1j * (1.5 + 0.8 * np.sin(a)) for a in np.linspace(0, 6 * np.pi, n)]
+    ours = []
+    for s in path:
+        t0 = time.perf_counter()
+        w.move("pole", pair, s)
+        ours.append(time.perf_counter() - t0)
+        r = w.model.response()  # the view now holds the new arrays:
+        assert np.array_equal(w.response_line.y, r.impulse) and np.array_equal(w.magnitude_line.x, r.omega)
+        assert np.isclose(max(w.marks[("pole", "pair")].y), abs(s.imag))
+
+    fig = _baseline_figure()
+    model = PoleZeroModel()
+
+    def replot(re=-2.0, im=1.0):
+        model.move("pole", 0, complex(re, im))
+        r = model.response()
+        fig.clf()
+        a1, a2, a3 = fig.subplots(1, 3)
+        g = s_plane_guides(3.0)
+        a1.plot(g["zeta_x"].T, g["zeta_y"].T, "--", color="0.7")
+        a1.plot(g["omega_x"].T, g["omega_y"].T, ":", color="0.7")
+        a1.axvspan(-3.75, 0, color="#e6f4ea")
+        a1.plot(r.poles.real, r.poles.imag, "rx", ms=10)
+        a1.plot(r.zeros.real, r.zeros.imag, "bo", mfc="none")
+        a1.set(xlabel="Re s [1/s]", ylabel="Im s [rad/s]", xlim=(-3.75, 2.25), ylim=(-3, 3))
+        a2.plot(r.t, r.impulse)
+        a2.set(xlabel="t [s]", ylabel="g(t) [1/s]")
+        a3.semilogx(r.omega, r.magnitude_db)
+        a3.set(xlabel="ω [rad/s]", ylabel="|G| [dB]")
+        fig.canvas.draw()
+
+    ui = W.interactive(replot, re=W.FloatSlider(-2.0, min=-4, max=2, step=1e-4),
+                       im=W.FloatSlider(1.0, min=0, max=3, step=1e-4))
+    re_slider = ui.children[0]
+    base = []
+    for s in path[: max(20, n // 4)]:
+        t0 = time.perf_counter()
+        re_slider.value = round(s.real, 4)  # interactive calls replot synchronously
+        base.append(time.perf_counter() - t0)
+    return {"ours": _stats(ours), "baseline": _stats(base)}
+
+
+def bench_damping(n: int) -> dict:
+    import ipywidgets as W
+    import numpy as np
+
+    from widgets import damping_explorer
+    from widgets.damping_model import damping_response
+
+    w = damping_explorer()
+    values = 0.1 + 3.0 * (0.5 - 0.5 * np.cos(np.linspace(0, 4 * np.pi, n)))
+    values = np.round(values / 0.05) * 0.05 + 1e-3 * (np.arange(n) % 2)  # every event a change
+    ours = []
+    for c in values:
+        t0 = time.perf_counter()
+        w.sliders["c"].value = float(c)
+        ours.append(time.perf_counter() - t0)
+        r = w.model.response()
+        assert r.c == float(c) and np.array_equal(w.x_line.y, r.x) and np.array_equal(w.root_marks.x, r.roots.real)
+
+    fig = _baseline_figure()
+
+    def replot(c=0.4):
+        r = damping_response(1.0, c, 4.0, 0.1, 0.0, 1.0, 1.5)
+        fig.clf()
+        a1, a2, a3 = fig.subplots(1, 3)
+        a1.plot(r.roots.real, r.roots.imag, "rx", ms=10)
+        a1.axvspan(-10, 0, color="#e6f4ea")
+        a1.set(xlabel="Re s [1/s]", ylabel="Im s [rad/s]", title=r.label)
+        a2.plot(r.t, r.x)
+        a2.plot(r.t, r.x_particular, "--", color="0.6")
+        a2.set(xlabel="t [s]", ylabel="x [m]")
+        a3.semilogy(r.freq, r.receptance)
+        a3.plot([r.omega], [r.receptance_at_omega], "o")
+        a3.set(xlabel="ω [rad/s]", ylabel="|X/F0| [m/N]")
+        fig.canvas.draw()
+
+    ui = W.interactive(replot, c=W.FloatSlider(0.4, min=0, max=10, step=1e-3))
+    base = []
+    for c in values[: max(20, n // 4)]:
+        t0 = time.perf_counter()
+        ui.children[0].value = float(c)
+        base.append(time.perf_counter() - t0)
+    return {"ours": _stats(ours), "baseline": _stats(base)}
+
+
+def bench_top_fps(seconds: float = 3.0) -> float | None:
+    sys.path.insert(0, str(ROOT / "tests" / "widgets"))
+    import browser
+
+    if browser.chromium_missing_reason() is not None:
+        return None
+    from playwright.sync_api import sync_playwright
+
+    with browser.LabServer() as lab, sync_playwright() as pw:
+        browser.write_notebook(lab.root / "top.ipynb", ["from widgets import top_animator",
+                                                        "w = top_animator()\nw"])
+        chromium = browser.launch_chromium(pw)
+        try:
+            page = chromium.new_page(viewport={"width": 1280, "height": 900})
+            browser.open_notebook(page, lab, "top.ipynb", wait_for="canvas.dct-canvas")
+            canvas = page.locator("canvas.dct-canvas")
+            page.locator("button.dct-play").click()
+            page.wait_for_timeout(500)
+            d0, t0 = int(canvas.get_attribute("data-draws")), time.monotonic()
+            page.wait_for_timeout(seconds * 1000)
+            d1, t1 = int(canvas.get_attribute("data-draws")), time.monotonic()
+            return (d1 - d0) / (t1 - t0)
+        finally:
+            chromium.close()
+
+
+def _latency_in_subprocess(blas_threads: str | None, samples: int) -> dict:
+    env = dict(os.environ)
+    if blas_threads is None:
+        env.pop("OPENBLAS_NUM_THREADS", None)
+    else:
+        env["OPENBLAS_NUM_THREADS"] = blas_threads
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
+    out = subprocess.run([sys.executable, __file__, "--latency-json", "--samples", str(samples)], env=env,
+                         capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=int, default=200, help="parameter changes per widget")
+    ap.add_argument("--no-browser", action="store_true", help="skip the Chromium frame-rate measurement")
+    ap.add_argument("--latency-json", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.latency_json:
+        print(json.dumps({"pole_zero": bench_pole_zero(args.samples), "damping": bench_damping(args.samples)}))
+        return 0
+
+    rows, ok = [], True
+    for threads, tag in ((None, "BLAS threads: default"), ("1", "BLAS threads: 1")):
+        res = _latency_in_subprocess(threads, args.samples)
+        for key, name in (("pole_zero", "pole-zero drag"), ("damping", "damping slider")):
+            (med, p95), (bmed, bp95) = res[key]["ours"], res[key]["baseline"]
+            ratio = bmed / med
+            good = med <= GOAL_MS and ratio >= GOAL_RATIO
+            ok &= good
+            rows.append((f"{name} [ms] ({tag})", f"{med:.2f}", f"{p95:.2f}", f"{bmed:.1f}", f"{bp95:.1f}",
+                         f"{ratio:.0f}x", "ok" if good else "MISSED"))
+    fps = None if args.no_browser else bench_top_fps()
+    if fps is None:
+        rows.append(("top animator playback [fps]", "skipped (no Chromium)" if not args.no_browser else "skipped",
+                     "", "", "", "", ""))
+    else:
+        good = fps >= GOAL_FPS
+        ok &= good
+        rows.append(("top animator playback [fps] (Chromium)", f"{fps:.1f}", "", "", "", "", "ok" if good else "MISSED"))
+
+    head = ("measure", "median", "p95", "baseline med", "baseline p95", "speed-up",
+            f"goal (<= {GOAL_MS:g} ms, >= {GOAL_RATIO:g}x; >= {GOAL_FPS:g} fps)")
+    widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
+    line = "  ".join("{:<%d}" % w for w in widths)
+    print(line.format(*head))
+    print(line.format(*("-" * w for w in widths)))
+    for r in rows:
+        print(line.format(*r))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
