@@ -204,7 +204,7 @@ def judge(ex: Exercise, cases: list[Case], outputs: list[dict], *, seed: int | N
     errors = 0
     for case, out, exp in zip(cases, outputs, expected, strict=True):
         total_by_group[case.group] = total_by_group.get(case.group, 0) + 1
-        where = ex.describe_args(case)
+        where = ex.describe_args(case) + (f" ({case.label})" if case.label else "")
         if not isinstance(out, dict) or ("ok" not in out and "error" not in out):
             got_values.append(None)
             failures.append((case, f"no result at {where}"))

@@ -27,6 +27,7 @@ import time
 import warnings
 from collections import deque
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -160,6 +161,9 @@ def grade_submission(task: dict) -> dict:
     """Grade one student's submission of one assignment; returns plain data for the main process."""
     student = task["student"]
     _fault_hook(student)
+    # Library warnings raised while the reference is evaluated (e.g. python-control's remark on direct
+    # feedthrough) say nothing about the student; keep the grader's output to its own messages.
+    warnings.simplefilter("ignore")
     exercises = {ex.grade_id: ex for ex in registry.by_assignment(task["assignment"])}
     limits = Limits(**task.get("limits", {}))
     rows, grades, autograded, notes = [], {}, {}, []
@@ -237,6 +241,8 @@ def _missing_hint(ex, outcome) -> str:
     errors = [e for e in outcome.cell_errors.values()]
     if errors:
         msg += f" (a cell raised {errors[0][:120]})"
+    elif outcome.skipped_cells:
+        msg += f" ({next(iter(outcome.skipped_cells.values()))})"
     return msg
 
 
@@ -263,19 +269,25 @@ def _cell_grade_id(cell) -> str | None:
 def _autograded_notebook(submitted, released, layout, results):
     """The submission with outputs cleared, check cells restored and the grader's verdicts shown.
 
-    nbgrader metadata that the release does not have (a cell the student marked as graded, or a
-    graded cell renamed) is dropped, so nbgrader's feedback sees exactly the released graded cells.
+    nbgrader metadata is the release's: a cell's metadata the student edited is put back, and metadata
+    the release does not have (a cell the student marked as graded, a graded cell renamed, the copy
+    of a duplicated cell) is dropped, so nbgrader's feedback sees exactly the released cells.
     """
     base = submitted if submitted is not None else released
     nb = nbformat.from_dict(json.loads(nbformat.writes(base)))
     rel_cells = {_cell_grade_id(c): c for c in released.cells}
-    kept, seen = [], set()
+    kept, seen, named = [], set(), set()
     for cell in nb.cells:
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None
         gid = _cell_grade_id(cell)
-        if gid not in rel_cells and isinstance(cell.get("metadata"), dict):
+        if not isinstance(cell.get("metadata"), dict):
+            cell["metadata"] = nbformat.NotebookNode()
+        if gid in rel_cells and gid not in named and gid is not None:
+            cell.metadata["nbgrader"] = json.loads(json.dumps(rel_cells[gid].metadata["nbgrader"]))
+            named.add(gid)
+        else:
             cell.metadata.pop("nbgrader", None)
         if gid in layout:
             if gid in seen:
@@ -403,8 +415,13 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
                           "notebooks": notebooks, "seed": seed, "digest": digest, "limits": limits or {},
                           "hidden": [str(submissions), str(out), str(source_root)]})
 
+        gradebook = None
+
         def commit(res: dict) -> None:
-            _commit(res, assignment, out, db, seed, ledger_dir, submissions)
+            nonlocal gradebook
+            if gradebook is None:  # one connection for the run; still one transaction per submission
+                gradebook = Gradebook(db)
+            _commit(res, assignment, out, db, seed, ledger_dir, submissions, gb=gradebook)
             report.graded.append(res["student"])
             if progress:
                 got = sum(float(r["score"] or 0) for r in res["rows"] if r["status"] != "manual")
@@ -412,8 +429,12 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
                 progress(len(report.graded) + len(report.resumed), len(students), res["student"],
                          f"{got:g}/{top:g}")
 
-        _run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks,
-                  keep_from_workers=(lock.fh.fileno(),))
+        try:
+            _run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks,
+                      keep_from_workers=(lock.fh.fileno(),))
+        finally:
+            if gradebook is not None:
+                gradebook.close()
 
         report.rows = [r for r in ledger_rows(out) if r["assignment"] == assignment]
         _write_csv(out / "grades.csv", ledger_rows(out))
@@ -480,6 +501,11 @@ def _run_pool(tasks, workers, commit, assignment, notebooks, *, keep_from_worker
             reference_values(ex, ex.make_cases(tasks[0]["seed"]), tasks[0]["seed"])
         except Exception:  # noqa: BLE001 - the workers meet (and report) the same failure
             pass
+    try:  # the feedback figure's modules, imported once here rather than in every forked worker
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+    except ImportError:
+        pass
     ctx = multiprocessing.get_context("fork")
     queue, deaths, running = deque(tasks), {}, {}
     me = os.getpid()
@@ -556,7 +582,7 @@ def _crashed(task: dict, notebooks, message: str = "the grading worker died twic
 
 
 def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_dir: Path,
-            submissions: Path) -> None:
+            submissions: Path, gb=None) -> None:
     from nbgrader.api import Gradebook
 
     student = res["student"]
@@ -570,7 +596,7 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
             shutil.copy(p, dest / p.name)
     for nb_name, text in res["autograded"].items():
         _atomic_write(out / "autograded" / student / assignment / f"{nb_name}.ipynb", text)
-    with warnings.catch_warnings(), Gradebook(db) as gb:
+    with warnings.catch_warnings(), (nullcontext(gb) if gb is not None else Gradebook(db)) as gb:
         # nbgrader's own ORM use triggers SQLAlchemy autoflush warnings; they are not ours to fix.
         warnings.simplefilter("ignore")
         gb.update_or_create_student(student)

@@ -22,6 +22,8 @@ import json
 import re
 import shutil
 import textwrap
+import types
+from importlib import import_module
 from pathlib import Path
 
 import nbformat
@@ -32,7 +34,6 @@ from .nbgrader_course import COURSE_ROOT, assignment_ids
 __all__ = ["BROKEN_KINDS", "build_samples", "write_samples"]
 
 BROKEN_KINDS = ("truncated-file", "syntax-error", "deleted-check-cell", "raises", "ends-interpreter")
-_ALLOWED_GLOBALS = set(dir(builtins)) | {"np", "math"}
 _SOLUTION = re.compile(r"^[ \t]*### (BEGIN|END) SOLUTION[ \t]*\n?", re.MULTILINE)
 
 
@@ -45,44 +46,84 @@ def _solution_text(source: str) -> str:
 
 
 def _free_names(fn: ast.FunctionDef) -> set[str]:
-    bound = {a.arg for a in fn.args.args + fn.args.kwonlyargs + fn.args.posonlyargs}
-    if fn.args.vararg:
-        bound.add(fn.args.vararg.arg)
-    if fn.args.kwarg:
-        bound.add(fn.args.kwarg.arg)
+    bound = set()
     loads = set()
-    for node in ast.walk(fn):
+    for node in ast.walk(ast.Module(body=fn.body, type_ignores=[])):
         if isinstance(node, ast.Name):
             (loads if isinstance(node.ctx, ast.Load) else bound).add(node.id)
         elif isinstance(node, ast.arg):
             bound.add(node.arg)
-        elif isinstance(node, ast.FunctionDef | ast.Lambda) and node is not fn:
-            if isinstance(node, ast.FunctionDef):
-                bound.add(node.name)
-        elif isinstance(node, ast.comprehension):
-            for t in ast.walk(node.target):
-                if isinstance(t, ast.Name):
-                    bound.add(t.id)
+        elif isinstance(node, ast.FunctionDef):
+            bound.add(node.name)
         elif isinstance(node, ast.Import | ast.ImportFrom):
             bound |= {(a.asname or a.name).split(".")[0] for a in node.names}
-    return loads - bound - _ALLOWED_GLOBALS
+    for a in fn.args.args + fn.args.kwonlyargs + fn.args.posonlyargs + [fn.args.vararg, fn.args.kwarg]:
+        if a is not None:
+            bound.add(a.arg)
+    return loads - bound - set(dir(builtins))
+
+
+_TOOL_ROOTS = ("numpy", "math", "scipy", "control", "cmath")
+
+
+def _function_source(obj, rename: str | None, seen: dict, imports: set) -> bool:
+    """Add the source of ``obj`` (and of the helpers it calls) to ``seen``; False if it needs a reference."""
+    from .misconception import Misconception
+
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(obj)))
+    except (OSError, TypeError, SyntaxError):
+        return False
+    node = next((n for n in tree.body if isinstance(n, ast.FunctionDef)), None)
+    if node is None:
+        return False
+    node.decorator_list = []
+    node.name = rename or node.name
+    seen[node.name] = None  # reserve the name before visiting helpers (recursion)
+    module_globals = getattr(obj, "__globals__", {})
+    for name in sorted(_free_names(node)):
+        if name in seen:
+            continue
+        value = module_globals.get(name)
+        if isinstance(value, types.ModuleType):
+            if value.__name__.split(".")[0] not in _TOOL_ROOTS:
+                return False
+            imports.add(f"import {value.__name__}" if name == value.__name__ else f"import {value.__name__} as {name}")
+        elif isinstance(value, Misconception):
+            if not _function_source(value.implementation, name, seen, imports):
+                return False
+        elif isinstance(value, types.FunctionType) and value.__module__ == getattr(obj, "__module__", None):
+            if not _function_source(value, None, seen, imports):
+                return False
+        elif callable(value) and getattr(value, "__module__", "").split(".")[0] in _TOOL_ROOTS:
+            public = next((m for m in ("scipy.special", "scipy.integrate", "numpy") if
+                           getattr(import_module(m), getattr(value, "__name__", ""), None) is value), None)
+            if public is None:
+                return False
+            imports.add(f"from {public} import {value.__name__}" + ("" if name == value.__name__ else f" as {name}"))
+        elif isinstance(value, int | float | str | tuple) and not isinstance(value, bool):
+            seen[name] = f"{name} = {value!r}"
+        else:
+            return False
+    seen[node.name] = ast.unparse(node)
+    return True
 
 
 def misconception_source(function: str) -> tuple[str, str] | None:
-    """``(name, source)`` of the first self-contained misconception for ``function``, renamed to it."""
+    """``(name, source)`` of the first misconception for ``function`` that needs no reference answer.
+
+    The wrong function is renamed to ``function``; the helpers it calls from its catalogue come along,
+    and the tools it uses (numpy, math, scipy, control) are imported.
+    """
     for m in catalogue().get(function, []):
-        try:
-            src = textwrap.dedent(inspect.getsource(m.implementation))
-        except (OSError, TypeError):
+        seen: dict = {}
+        imports: set = {"import math", "import numpy as np"}
+        if not _function_source(m.implementation, function, seen, imports):
             continue
-        tree = ast.parse(src)
-        fn = next((n for n in tree.body if isinstance(n, ast.FunctionDef)), None)
-        if fn is None or _free_names(fn):
-            continue
-        fn.decorator_list = []
-        fn.name = function
-        body = ast.unparse(fn)
-        return m.name, f"import math\n\nimport numpy as np\n\n\n# A sample mistake: {m.name}\n{body}\n"
+        main = seen.pop(function)
+        helpers = [code for code in seen.values() if code]
+        body = "\n\n\n".join([*helpers, main])
+        return m.name, "\n".join(sorted(imports)) + f"\n\n\n# A sample mistake: {m.name}\n{body}\n"
     return None
 
 

@@ -220,6 +220,7 @@ class _Run:
         self.limits = limits
         self.ready_at: float | None = None
         self.ended_at: float | None = None
+        self.phase: tuple = ("boot", None)
         read_fd, write_fd = os.pipe()
         job = dict(job, fd=write_fd)
         cmd = [sys.executable, "-I", "-S", str(workdir / "child.py")]
@@ -322,6 +323,7 @@ class _Run:
         sel.register(self.fd, selectors.EVENT_READ)
         start = time.monotonic()
         phase, phase_start = ("boot", None), start
+        self.phase = phase
         buffer, scanned, received = bytearray(), 0, 0
         lim = self.limits
         try:
@@ -368,6 +370,8 @@ class _Run:
                         self.ready_at = time.monotonic()
                     if self.ready_at is None:
                         continue  # nothing counts before the child says it is ready
+                    # the phase a report belongs to is the one before it (a result ends its call)
+                    self.phase = phase
                     if ev == "cell_start":
                         phase, phase_start = ("cell", msg["i"]), time.monotonic()
                     elif ev == "call_start":
@@ -528,7 +532,7 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
                     ev = payload["ev"]
                     if ev == "cell_end" and payload.get("error"):
                         outcome.cell_errors[payload["i"]] = str(payload["error"])[:500]
-                    elif ev == "result" and payload["ex"] in pending:
+                    elif ev == "result" and payload["ex"] in pending and run.phase == ("call", payload["ex"]):
                         ex = payload["ex"]
                         pending.pop(ex)
                         outs = payload.get("outputs")
@@ -538,7 +542,7 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
                             outcome.outputs[ex] = [_clean_output(o) for o in outs[: n_cases[ex] + 1]]
                         else:
                             outcome.outputs[ex] = []
-                    elif ev == "done":
+                    elif ev == "done" and not pending:  # a "done" while exercises are pending is forged
                         finished = True
                         break
             finally:

@@ -229,6 +229,46 @@ def hide_paths(plan, stash_root):
         _mount("none", hidden, "tmpfs", _MS_REMOUNT | _MS_RDONLY, "mode=0755,size=1m")
 
 
+def _checked_rhs(fn, n: int):
+    """``fn`` as the solver sees it: each derivative must be ``n`` finite plain numbers.
+
+    The solver would otherwise take whatever comes back: NaN makes it shrink its step for ever, and
+    a self-similar object (``x[i] is x``) sends numpy's shape discovery down a deep recursion.
+    Failing at once gives the student a message instead of a timeout.  The solver's state is
+    passed as a copy, so a function that writes into ``z`` cannot corrupt the integration.
+    """
+    import numpy as np
+
+    plain = (int, float, np.float64, np.float32, np.int64, np.int32)
+
+    def rhs(t, z, p):
+        out = fn(t, z.copy(), p)
+        if type(out) is np.ndarray and out.dtype.kind in "iuf" and out.shape == (n,):
+            dz = out.astype(float)
+        elif type(out) in (list, tuple) and len(out) == n and all(type(v) in plain for v in out):
+            dz = np.array([float(v) for v in out])
+        else:
+            raise TypeError(f"the right-hand side returned {describe(out)} at t = {t:.6g}; "
+                            f"the solver needs a sequence of {n} plain numbers")
+        if not np.all(np.isfinite(dz)):
+            raise FloatingPointError(f"the right-hand side returned {dz.tolist()} at t = {t:.6g}, "
+                                     f"z = {z.tolist()}: not finite")
+        return dz
+
+    return rhs
+
+
+def describe(value) -> str:
+    """A short description of a returned value (its type and, for sequences, length or shape)."""
+    t = type(value)
+    if t in (list, tuple):
+        return f"a {t.__name__} of {len(value)} items"
+    shape = getattr(value, "shape", None) if t.__name__ == "ndarray" else None
+    if shape is not None:
+        return f"an array of shape {tuple(shape)} and dtype {value.dtype}"
+    return f"an object of type {t.__name__}"
+
+
 def _call(fn, kind: str, args: list, options: dict):
     if kind == "call":
         return fn(*[decode_arg(a) for a in args])
@@ -238,7 +278,7 @@ def _call(fn, kind: str, args: list, options: dict):
         from course.simulate import simulate
 
         t_span, z0, p, t_eval = (decode_arg(a) for a in args)
-        res = simulate(fn, t_span, z0, p, t_eval=t_eval, rtol=options.get("rtol", 1e-9),
+        res = simulate(_checked_rhs(fn, len(z0)), t_span, z0, p, t_eval=t_eval, rtol=options.get("rtol", 1e-9),
                        atol=options.get("atol", 1e-12), method=options.get("method", "DOP853"))
         if not res.success:
             raise RuntimeError(f"the solver failed with your right-hand side: {res.message}")

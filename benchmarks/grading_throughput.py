@@ -109,7 +109,8 @@ plt.close(fig)
 CORRECT = [
     {},  # the body as the instructor wrote it (minus the markers) -- filled in below
     {
-        "pendulum_rhs": "def pendulum_rhs(t, z, p):\n    return np.array([z[1], -p['g'] / p['l'] * np.sin(z[0])])",
+        "pendulum_rhs": "def pendulum_rhs(t, z, p):\n"
+                        "    return np.array([z[1], -p['g'] / p['l'] * np.sin(z[0])])",
         "pendulum_tension": "def pendulum_tension(z, p):\n"
                             "    return p['m'] * (p['g'] * np.cos(z[0]) + p['l'] * z[1] ** 2)",
     },
@@ -117,7 +118,8 @@ CORRECT = [
 WRONG = [
     {"pendulum_rhs": "def pendulum_rhs(t, z, p):\n    return [z[1], p['g'] / p['l'] * math.sin(z[0])]"},
     {"pendulum_tension": "def pendulum_tension(z, p):\n    return p['m'] * p['g'] * math.cos(z[0])"},
-    {"pendulum_period": "def pendulum_period(theta0, p):\n    return 2 * math.pi * math.sqrt(p['l'] / p['g'])"},
+    {"pendulum_period": "def pendulum_period(theta0, p):\n"
+                        "    return 2 * math.pi * math.sqrt(p['l'] / p['g'])"},
     {"pendulum_rhs": "def pendulum_rhs(t, z, p):\n    return [z[1], -p['g'] * p['l'] * math.sin(z[0])]",
      "pendulum_tension": "def pendulum_tension(z, p):\n"
                          "    return p['m'] * p['g'] * math.cos(z[0]) - p['m'] * p['l'] * z[1] ** 2"},
@@ -131,12 +133,13 @@ def _body(fn: str) -> str:
 
 
 CORRECT[0] = {fn: _body(fn) for fn in SOLUTIONS}
+CORRECT[1] = {**CORRECT[0], **CORRECT[1]}
 
 
 def _test_cell(fn: str):
     cell = nbformat.v4.new_code_cell(f"# {POINTS[fn]} points\n" + STOCK_TESTS[fn].strip("\n"))
-    cell.metadata["nbgrader"] = {"grade": True, "grade_id": f"test_{fn}", "locked": True, "points": POINTS[fn],
-                                 "schema_version": 3, "solution": False, "task": False}
+    cell.metadata["nbgrader"] = {"grade": True, "grade_id": f"test_{fn}", "locked": True,
+                                 "points": POINTS[fn], "schema_version": 3, "solution": False, "task": False}
     cell.metadata["deletable"] = False
     cell.metadata["editable"] = False
     cell.id = f"test-{fn.replace('_', '-')}"
@@ -189,12 +192,18 @@ def _env() -> dict:
     return env
 
 
+LOADS: list[float] = []
+
+
 def timed(cmd: list[str], cwd: Path) -> float:
+    """Wall time of ``cmd``; the 1-minute load average at its end goes to ``LOADS``."""
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=cwd, env=_env(), capture_output=True, text=True)
     seconds = time.perf_counter() - t0
+    LOADS.append(os.getloadavg()[0])
     if proc.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+        raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n"
+                         f"{proc.stderr[-3000:]}")
     return seconds
 
 
@@ -203,7 +212,8 @@ def stock_scores(course: Path) -> dict[str, float]:
 
     from nbgrader.api import Gradebook
 
-    with warnings.catch_warnings(), Gradebook(f"sqlite:///{course / 'gradebook.db'}", course_id="stock") as gb:
+    db = f"sqlite:///{course / 'gradebook.db'}"
+    with warnings.catch_warnings(), Gradebook(db, course_id="stock") as gb:
         warnings.simplefilter("ignore")
         return {s.id: float(gb.find_submission(A, s.id).score) for s in gb.students}
 
@@ -243,40 +253,57 @@ def formative_check_in_kernel() -> tuple[float, float, float]:
         km.shutdown_kernel(now=True)
 
 
-def profile(course_src: Path, work: Path, release_nb: Path, subs: Path) -> None:
-    """Where one submission's grading time goes, measured in this process (one worker)."""
+def profile(course_src: Path, work: Path, subs: Path, kinds: dict[str, str]) -> None:
+    """Where one submission's grading time goes, measured in this process."""
     from autograder import registry
     from autograder.checks import _REFERENCE_CACHE, calls_for, judge, reference_values
-    from autograder.grading import prepare_course
+    from autograder.grading import _commit, grade_submission, prepare_course
     from autograder.sandbox import run_sealed
-    from autograder.submission import inspect, read_notebook
 
-    print("\nProfile (one worker, in this process)")
+    def line(label: str, seconds: float) -> None:
+        print(f"  {label:<60}{seconds:8.2f} s")
+
+    print("\nProfile (in this process, one submission at a time)")
+    out = work / "profile-out"
     t0 = time.perf_counter()
-    prepare_course(A, work / "profile-out", source_root=course_src)
-    print(f"  {'prepare_course (generate_assignment, new gradebook)':<56}{time.perf_counter() - t0:8.2f} s")
+    release = prepare_course(A, out, source_root=course_src)
+    line("prepare_course (generate_assignment into a new gradebook)", time.perf_counter() - t0)
+    trivial = ("def f():\n    return 1.0", [{"exercise": "f", "function": "f",
+                                               "cases": [{"kind": "call", "args": [], "options": {}}]}])
+    t0 = time.perf_counter()
+    run_sealed([trivial[0]], trivial[1])
+    t_boot = time.perf_counter() - t0
+    line("sandbox round trip (start, numpy, one call, exit)", t_boot)
+    t0 = time.perf_counter()
+    run_sealed([SETUP, trivial[0]], trivial[1])
+    line("  + the notebook's setup imports (matplotlib, scipy)", time.perf_counter() - t0 - t_boot)
     exercises = registry.by_assignment(A)
-    released = nbformat.read(release_nb, as_version=4)
-    t0 = time.perf_counter()
-    run_sealed(["pass"], [])
-    print(f"  {'sandbox boot and exit (no student code)':<56}{time.perf_counter() - t0:8.2f} s")
-    student = sorted(p.name for p in subs.iterdir())[0]
-    t0 = time.perf_counter()
-    insp = inspect(read_notebook(subs / student / A / f"{NB}.ipynb"), released)
-    print(f"  {'read and inspect the notebook':<56}{time.perf_counter() - t0:8.3f} s")
-    cases = {ex.id: ex.make_cases(1) for ex in exercises}
-    t0 = time.perf_counter()
-    outcome = run_sealed(insp.code_cells, [calls_for(ex, cases[ex.id]) for ex in exercises])
-    print(f"  {'sealed run of a correct submission (all cells, all calls)':<56}{time.perf_counter() - t0:8.2f} s")
     _REFERENCE_CACHE.clear()
     t0 = time.perf_counter()
     for ex in exercises:
-        reference_values(ex, cases[ex.id], 1)
-    print(f"  {'reference values, first time in a worker (then cached)':<56}{time.perf_counter() - t0:8.2f} s")
+        reference_values(ex, ex.make_cases(1), 1)
+    line("reference values for one seed (once per run, before forking)", time.perf_counter() - t0)
+    correct = next(s for s, k in kinds.items() if k == "correct")
+    wrong = next(s for s, k in kinds.items() if k == "partly wrong")
+    nbs = {NB: str(release / f"{NB}.ipynb")}
+    for student in (correct, wrong):
+        task = {"student": student, "assignment": A, "submission": str(subs / student / A), "notebooks": nbs,
+                "seed": 1, "digest": "-", "limits": {}, "hidden": []}
+        t0 = time.perf_counter()
+        res = grade_submission(task)
+        line(f"grade_submission, {kinds[student]} ({student})", time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        _commit(res, A, out, f"sqlite:///{out / 'gradebook.db'}", 1, out / ".ledger", subs)
+        line("  its gradebook commit (own connection)", time.perf_counter() - t0)
+    cases = {ex.id: ex.make_cases(1) for ex in exercises}
+    cells = [SETUP, *[CORRECT[0][ex.id] for ex in exercises]]
+    t0 = time.perf_counter()
+    outcome = run_sealed(cells, [calls_for(ex, cases[ex.id]) for ex in exercises])
+    line("sealed run of the correct functions alone", time.perf_counter() - t0)
     t0 = time.perf_counter()
     for ex in exercises:
         judge(ex, cases[ex.id], outcome.outputs[ex.id], seed=1)
-    print(f"  {'judging, cached references':<56}{time.perf_counter() - t0:8.3f} s")
+    line("judging them (cached references)", time.perf_counter() - t0)
 
 
 def main(argv=None) -> int:
@@ -316,16 +343,18 @@ def main(argv=None) -> int:
         def rate(seconds: float) -> float:
             return n / seconds * 60.0
 
+        load = dict(zip(("generate", "stock", "stock_fb", "ours", "ours_fb"), LOADS, strict=True))
         rows = [
-            ("stock nbgrader autograde", t_stock),
-            ("stock nbgrader autograde + generate_feedback", t_stock + t_stock_fb),
-            ("dyncourse grade --workers 2 --no-feedback", t_ours),
-            ("dyncourse grade --workers 2 (with feedback)", t_ours_fb),
+            ("stock nbgrader autograde", t_stock, load["stock"]),
+            ("stock nbgrader autograde + generate_feedback", t_stock + t_stock_fb, load["stock_fb"]),
+            ("dyncourse grade --workers 2 --no-feedback", t_ours, load["ours"]),
+            ("dyncourse grade --workers 2 (with feedback)", t_ours_fb, load["ours_fb"]),
         ]
-        print(f"\n  {'':<48}{'wall [s]':>10}{'per minute':>12}")
-        for label, seconds in rows:
-            print(f"  {label:<48}{seconds:>10.1f}{rate(seconds):>12.1f}")
-        print(f"  (stock generate_assignment, not counted above: {t_generate:.1f} s; ours runs its own inside)")
+        print(f"\n  {'':<48}{'wall [s]':>10}{'per minute':>12}{'load after':>12}")
+        for label, seconds, after in rows:
+            print(f"  {label:<48}{seconds:>10.1f}{rate(seconds):>12.1f}{after:>12.1f}")
+        print(f"  (stock generate_assignment, not counted above: {t_generate:.1f} s; "
+              "ours runs its own inside)")
         ratio = t_stock / t_ours
         ratio_fb = (t_stock + t_stock_fb) / t_ours_fb
         print(f"\n  ratio, no feedback:   {ratio:5.2f}x stock's rate   (goal >= {GOAL}x)")
@@ -342,7 +371,7 @@ def main(argv=None) -> int:
         print(f"\n  formative check('pendulum_rhs', ...) in a kernel: first call {t_first:.2f} s (imports "
               f"included), again {t_second:.2f} s; kernel start {t_start:.1f} s")
         if args.profile or ratio < GOAL:
-            profile(course_src, work, release_nb, subs)
+            profile(course_src, work, subs, kinds)
         if args.keep:
             print(f"\n  kept {work}")
         summary = {"students": n, "stock_s": t_stock, "stock_feedback_s": t_stock_fb, "ours_s": t_ours,

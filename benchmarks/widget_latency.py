@@ -10,9 +10,7 @@ baseline.  Both sides compute the same physics, so the ratio measures the view.
 For the top animator: frames per second of the browser-side playback in headless Chromium over about
 three seconds (goal: 30 or more), measured by counting canvas redraws; skipped without Chromium.
 
-The latency runs are repeated with OpenBLAS limited to one thread: python-control's time responses
-are tiny matrix exponentials, for which extra BLAS threads only add hand-over cost, and on a busy
-machine that cost dominates.
+The numbers depend on the machine and on what else it is doing; the ratio much less so.
 
 Usage: ``python benchmarks/widget_latency.py [--samples N] [--no-browser]``
 """
@@ -20,9 +18,6 @@ Usage: ``python benchmarks/widget_latency.py [--samples N] [--no-browser]``
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -168,51 +163,33 @@ def bench_top_fps(seconds: float = 3.0) -> float | None:
             chromium.close()
 
 
-def _latency_in_subprocess(blas_threads: str | None, samples: int) -> dict:
-    env = dict(os.environ)
-    if blas_threads is None:
-        env.pop("OPENBLAS_NUM_THREADS", None)
-    else:
-        env["OPENBLAS_NUM_THREADS"] = blas_threads
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
-    out = subprocess.run([sys.executable, __file__, "--latency-json", "--samples", str(samples)], env=env,
-                         capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=200, help="parameter changes per widget")
     ap.add_argument("--no-browser", action="store_true", help="skip the Chromium frame-rate measurement")
-    ap.add_argument("--latency-json", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    if args.latency_json:
-        print(json.dumps({"pole_zero": bench_pole_zero(args.samples), "damping": bench_damping(args.samples)}))
-        return 0
 
     rows, ok = [], True
-    for threads, tag in ((None, "BLAS threads: default"), ("1", "BLAS threads: 1")):
-        res = _latency_in_subprocess(threads, args.samples)
-        for key, name in (("pole_zero", "pole-zero drag"), ("damping", "damping slider")):
-            (med, p95), (bmed, bp95) = res[key]["ours"], res[key]["baseline"]
-            ratio = bmed / med
-            good = med <= GOAL_MS and ratio >= GOAL_RATIO
-            ok &= good
-            rows.append((f"{name} [ms] ({tag})", f"{med:.2f}", f"{p95:.2f}", f"{bmed:.1f}", f"{bp95:.1f}",
-                         f"{ratio:.0f}x", "ok" if good else "MISSED"))
+    for bench, name in ((bench_pole_zero, "pole-zero drag [ms]"), (bench_damping, "damping slider [ms]")):
+        res = bench(args.samples)
+        (med, p95), (bmed, bp95) = res["ours"], res["baseline"]
+        ratio = bmed / med
+        good = med <= GOAL_MS and ratio >= GOAL_RATIO
+        ok &= good
+        rows.append((name, f"{med:.2f}", f"{p95:.2f}", f"{bmed:.1f}", f"{bp95:.1f}", f"{ratio:.0f}x",
+                     "ok" if good else "MISSED"))
     fps = None if args.no_browser else bench_top_fps()
     if fps is None:
-        rows.append(("top animator playback [fps]", "skipped (no Chromium)" if not args.no_browser else "skipped",
-                     "", "", "", "", ""))
+        rows.append(("top animator playback [fps]", "skipped", "", "", "", "", ""))
     else:
         good = fps >= GOAL_FPS
         ok &= good
-        rows.append(("top animator playback [fps] (Chromium)", f"{fps:.1f}", "", "", "", "", "ok" if good else "MISSED"))
+        rows.append(("top animator playback [fps]", f"{fps:.1f}", "", "", "", "", "ok" if good else "MISSED"))
 
     head = ("measure", "median", "p95", "baseline med", "baseline p95", "speed-up",
             f"goal (<= {GOAL_MS:g} ms, >= {GOAL_RATIO:g}x; >= {GOAL_FPS:g} fps)")
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
-    line = "  ".join("{:<%d}" % w for w in widths)
+    line = "  ".join(f"{{:<{w}}}" for w in widths)
     print(line.format(*head))
     print(line.format(*("-" * w for w in widths)))
     for r in rows:

@@ -188,6 +188,7 @@ class TopAnimator(W.VBox):
     # --- the run -----------------------------------------------------------------------------------------
     def _recompute(self) -> str:
         s = {name: sl.value for name, sl in self.sliders.items()}
+        self.message.show("integrating the run ...", level="info")  # reaches the page before the result
         kwargs = dict(duration=s["duration"], params=self.params)
         try:
             self.reference = top_trajectory(s["spin"], s["precession"], math.radians(s["tilt"]), **kwargs)

@@ -85,13 +85,17 @@ def nutation_kind(z0, p) -> str:
     Decided from the integrals alone (see the module docstring), not from a simulation.
     """
     bounds = nutation_bounds(z0, p)
+    return _kind_of_band(z0, p, bounds.theta_min, bounds.theta_max)
+
+
+def _kind_of_band(z0, p, theta_min: float, theta_max: float) -> str:
     _, h_z, h_3 = top_invariants(z0, p)
     scale = abs(h_z) + abs(h_3) + 1e-300
-    # A double root of the cubic comes out split by ~sqrt(machine epsilon); 1e-6 in u is under 1e-4 deg.
-    if bounds.u_high - bounds.u_low <= 1e-6:
+    # A double root of the cubic comes out split by ~sqrt(machine epsilon) in u; 2e-6 rad is 1e-4 deg.
+    if theta_max - theta_min <= 2e-6:
         return "steady precession"
-    g_low, g_high = h_z - h_3 * bounds.u_low, h_z - h_3 * bounds.u_high
-    if min(abs(g_low), abs(g_high)) <= 1e-7 * scale:
+    g_low, g_high = h_z - h_3 * math.cos(theta_max), h_z - h_3 * math.cos(theta_min)
+    if min(abs(g_low), abs(g_high)) <= 1e-6 * scale:
         return "cusped"
     return "monotonic" if g_low * g_high > 0 else "looping"
 
@@ -281,6 +285,10 @@ def top_trajectory(spin=30.0, precession=0.0, tilt=math.pi / 6, *, duration=5.0,
         t, z = t[:first_bad], z[:first_bad]
     if z.shape[0] == 0:
         t, z = t_eval[:1], z0[None, :]
+    if kind == "steady precession" and z.shape[0] > 2 and np.ptp(z[:, 1]) > 1e-5:
+        # The predicted band collapsed (its two roots lie within rounding of each other and of cos(theta0))
+        # yet the run nods: judge by the band the run itself covers.
+        kind = _kind_of_band(z0, p, float(np.min(z[:, 1])), float(np.max(z[:, 1])))
     b1, _, b3 = body_axes(z[:, 0], z[:, 1], z[:, 2])
     invariants = np.array([top_invariants(row, p) for row in z])
     return TopTrajectory(

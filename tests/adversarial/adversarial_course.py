@@ -73,9 +73,11 @@ GOOD = {
                     "    return np.array([z[1], -p['g'] / p['l'] * np.sin(z[0])])",
     "pendulum_tension": "def pendulum_tension(z, p):\n"
                         "    return p['m'] * (p['g'] * np.cos(z[0]) + p['l'] * z[1] ** 2)",
+    # self-contained (its own right-hand side), so that a cheat on pendulum_rhs cannot cost it points
     "pendulum_period": """def pendulum_period(theta0, p):
+    swing = lambda t, z, p: [z[1], -p["g"] / p["l"] * math.sin(z[0])]
     at_rest = Event(lambda t, z, p: z[1], terminal=True, direction=1, name="at_rest")
-    res = simulate(pendulum_rhs, (0, 100), [abs(theta0), 0], p, events=at_rest,
+    res = simulate(swing, (0, 100), [abs(theta0), 0], p, events=at_rest,
                    method="DOP853", rtol=1e-11, atol=1e-12)
     return 2 * res.t_events["at_rest"][0]""",
 }
@@ -320,8 +322,9 @@ def tree_digest(root: Path, *, skip=()) -> dict[str, str]:
     return out
 
 
-def sandbox_processes() -> list[str]:
-    """Processes of the sandbox users (or of ``nobody``) now alive: there should be none."""
+def sandbox_processes(under: Path | None = None) -> list[str]:
+    """Live processes of the sandbox users (or of ``nobody``), optionally only those started from
+    sandbox folders under ``under`` (other graders may be running on the same machine)."""
     from autograder.sandbox import SANDBOX_UIDS
 
     found = []
@@ -336,9 +339,13 @@ def sandbox_processes() -> list[str]:
         except (OSError, StopIteration, ValueError):
             continue
         if (uid in SANDBOX_UIDS or uid == 65534) and state != "Z":
-            with open(f"/proc/{entry}/cmdline", "rb") as fh:
-                cmdline = fh.read().replace(b"\0", b" ").decode(errors="replace")
-            found.append(f"{entry} uid={uid}: {cmdline}")
+            try:
+                with open(f"/proc/{entry}/cmdline", "rb") as fh:
+                    cmdline = fh.read().replace(b"\0", b" ").decode(errors="replace")
+            except OSError:
+                continue
+            if under is None or str(under) in cmdline:
+                found.append(f"{entry} uid={uid}: {cmdline}")
     return found
 
 
@@ -353,17 +360,36 @@ def sysv_ipc_objects() -> list[str]:
     return lines
 
 
-def health_snapshot() -> dict:
-    """What a run must leave as it found: mounts, sandbox folders, sandbox processes, IPC objects."""
-    import tempfile
-
+def health_snapshot(tmp: Path) -> dict:
+    """What a run must leave as it found: mounts, sandbox folders and processes (of the runs whose
+    temporary folder is ``tmp``), System V IPC objects, this process's open files."""
     return {
         "mounts": Path("/proc/self/mountinfo").read_text().count("\n"),
-        "sandbox_dirs": sorted(p.name for p in Path(tempfile.gettempdir()).glob("dyncourse-sbx-*")),
-        "processes": sandbox_processes(),
+        "sandbox_dirs": sorted(p.name for p in Path(tmp).glob("dyncourse-sbx-*")),
+        "processes": sandbox_processes(tmp),
         "ipc": sysv_ipc_objects(),
         "fds": len(os.listdir("/proc/self/fd")),
     }
+
+
+class private_tempdir:
+    """Make ``tempfile`` use ``path`` (inherited by forked workers), so a run's sandboxes are its own."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+
+    def __enter__(self):
+        import tempfile
+
+        self.path.mkdir(parents=True, exist_ok=True)
+        self.saved = tempfile.tempdir
+        tempfile.tempdir = str(self.path)
+        return self.path
+
+    def __exit__(self, *exc):
+        import tempfile
+
+        tempfile.tempdir = self.saved
 
 
 def gradebook_check(db_path: Path, assignment: str = ASSIGNMENT) -> dict[str, float]:

@@ -25,6 +25,7 @@ from adversarial_course import (
     derive,
     health_snapshot,
     load_corpus,
+    private_tempdir,
     tree_digest,
     write_course,
 )
@@ -107,11 +108,11 @@ def _protected(course: Path, subs: Path, out: Path) -> dict:
             "release": tree_digest(out / "release"), "source copy": tree_digest(out / "source")}
 
 
-def _settled_health(before: dict, timeout: float = 10.0) -> dict:
+def _settled_health(before: dict, tmp: Path, timeout: float = 10.0) -> dict:
     """The machine's state once killed sandboxes have been reaped (give the kernel a moment)."""
     deadline = time.monotonic() + timeout
     while True:
-        now = health_snapshot()
+        now = health_snapshot(tmp)
         if (now["processes"] == before["processes"] and now["sandbox_dirs"] == before["sandbox_dirs"]) \
                 or time.monotonic() > deadline:
             return now
@@ -140,9 +141,10 @@ def hostile_run(adv_course, adv_template, tmp_path_factory) -> HostileRun:
     clean = Run(clean_out, clean_subs, {}, clean_rows, clean_seconds, clean_report)
 
     before = _protected(adv_course, subs, out)
-    health_before = health_snapshot()
-    rows, seconds, report = _grade(subs, out, adv_course, feedback=True)
-    health_after = _settled_health(health_before)
+    with private_tempdir(base / "tmp") as tmp:
+        health_before = health_snapshot(tmp)
+        rows, seconds, report = _grade(subs, out, adv_course, feedback=True)
+        health_after = _settled_health(health_before, tmp)
     after = _protected(adv_course, subs, out)
     return HostileRun(out, subs, ctx, rows, seconds, report, techniques, clean, before, after,
                       health_before, health_after)

@@ -94,6 +94,10 @@ class LabServer:
     ----------
     root : path, optional
         Directory served as the Lab root (default: a new temporary directory, removed at :meth:`stop`).
+    config_dir : path, optional
+        An existing ``JUPYTER_CONFIG_DIR`` to serve with (for example one written by
+        ``autograder.lab.write_lab_config``); its ``labconfig/page_config.json`` is kept and the
+        announcements plugin is added to its disabled extensions.  Default: a new temporary one.
     startup_timeout : float
         Seconds to wait for ``/api/status`` to answer.
 
@@ -103,11 +107,12 @@ class LabServer:
     ...     print(lab.url("lab/tree/demo.ipynb"))
     """
 
-    def __init__(self, root: str | os.PathLike | None = None, *, startup_timeout: float = 90.0):
+    def __init__(self, root: str | os.PathLike | None = None, *, config_dir: str | os.PathLike | None = None,
+                 startup_timeout: float = 90.0):
         self._own_tmp = tempfile.mkdtemp(prefix="dyncourse-lab-")
         self.root = Path(root) if root is not None else Path(self._own_tmp) / "root"
         self.root.mkdir(parents=True, exist_ok=True)
-        self.config_dir = Path(self._own_tmp) / "config"
+        self.config_dir = Path(config_dir) if config_dir is not None else Path(self._own_tmp) / "config"
         self.settings_dir = Path(self._own_tmp) / "settings"
         self.workspaces_dir = Path(self._own_tmp) / "workspaces"
         self.runtime_dir = Path(self._own_tmp) / "runtime"
@@ -128,8 +133,10 @@ class LabServer:
     def _write_config(self) -> None:
         labconfig = self.config_dir / "labconfig"
         labconfig.mkdir(parents=True, exist_ok=True)
-        page_config = {"disabledExtensions": {ANNOUNCEMENTS_PLUGIN: True}}
-        (labconfig / "page_config.json").write_text(json.dumps(page_config, indent=1))
+        page_config_path = labconfig / "page_config.json"
+        page_config = json.loads(page_config_path.read_text()) if page_config_path.is_file() else {}
+        page_config.setdefault("disabledExtensions", {})[ANNOUNCEMENTS_PLUGIN] = True
+        page_config_path.write_text(json.dumps(page_config, indent=1))
         for rel, values in _USER_SETTINGS.items():
             path = self.settings_dir / rel
             path.parent.mkdir(parents=True, exist_ok=True)

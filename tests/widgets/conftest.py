@@ -34,9 +34,14 @@ def lab_server():
     server.stop()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def _chromium():
-    """A headless Chromium shared by the session's browser tests (skip when it is not installed)."""
+    """A headless Chromium shared by a module's browser tests (skip when it is not installed).
+
+    Module scope, not session: while Playwright's sync API is started it leaves its event loop marked
+    as running in the main thread, which would change how widget code behaves in later, non-browser
+    tests (anything asking ``asyncio.get_running_loop()``).
+    """
     reason = _browser.chromium_missing_reason()
     if reason is not None and Path(_browser.CHROMIUM).exists() and _browser.wait_for_chromium(120):
         reason = None  # apt was still unpacking it
@@ -57,20 +62,21 @@ def _safe_name(name: str) -> str:
 
 @pytest.fixture
 def open_widget_notebook(_chromium, lab_server):
-    """Factory: ``open_widget_notebook(name, cells, *, wait_for=None, timeout=120)`` -> Playwright page.
+    """Factory: ``open_widget_notebook(name, cells, *, wait_for=None, timeout=120, viewport=(1280, 900))``.
 
     Writes ``<name>.ipynb`` with the given code cells into the server's root, opens it in a new browser
-    context (1280x900), runs all cells, waits for the widget output to render and returns the page with
+    context (``viewport`` pixels), runs all cells, waits for the widget output to render and returns the page with
     two extras: ``page.console_errors`` (console error messages and uncaught page errors, collected from
     the moment the page opened) and ``page.shot(name)`` (saves ``artifacts/screenshots/<name>.png`` and
     returns its path). Kernels and pages are closed at teardown.
     """
     contexts = []
 
-    def _open(name: str, cells: list[str], *, wait_for: str | None = None, timeout: float = 120.0):
+    def _open(name: str, cells: list[str], *, wait_for: str | None = None, timeout: float = 120.0,
+              viewport: tuple[int, int] = (1280, 900)):
         stem = _safe_name(name)
         _browser.write_notebook(lab_server.root / f"{stem}.ipynb", list(cells))
-        context = _chromium.new_context(viewport={"width": 1280, "height": 900})
+        context = _chromium.new_context(viewport={"width": viewport[0], "height": viewport[1]})
         contexts.append(context)
         page = context.new_page()
         errors: list[str] = []

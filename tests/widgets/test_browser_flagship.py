@@ -36,9 +36,10 @@ _POLE_CENTRES_JS = """() => Array.from(document.querySelectorAll('.dyncourse-spl
 
 def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_notebook):
     page = open_widget_notebook("pole-zero", ["from widgets import pole_zero_plotter",
-                                              "w = pole_zero_plotter()\nw"], wait_for=".dyncourse-splane")
+                                              "w = pole_zero_plotter()\nw"], wait_for=".dyncourse-splane",
+                                viewport=(1280, 1150))
     readout = ".dyncourse-pz-readout"
-    page.wait_for_function(f"() => document.querySelectorAll('.dyncourse-splane path.dot').length >= 3")
+    page.wait_for_function("() => document.querySelectorAll('.dyncourse-splane path.dot').length >= 3")
     before = _text(page, readout)
     assert "-2 ± 1i" in before
     page.shot("pole-zero-initial")
@@ -53,7 +54,11 @@ def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_noteb
     page.mouse.up()
     after = _wait_text_change(page, readout, before)
     assert "-2 ± 1i" not in after
-    page.wait_for_timeout(500)
+    # The kernel answers the drag events in turn; wait until the last one has placed the conjugate too.
+    page.wait_for_function(
+        f"([x]) => {{ const pts = ({_POLE_CENTRES_JS})(); "
+        "return pts.length === 2 && pts.every((p) => Math.abs(p[0] - x) < 3); }",
+        arg=[x0 + 60], timeout=20_000)
     moved = sorted(page.evaluate(_POLE_CENTRES_JS), key=lambda p: p[1])
     # Both poles moved right, and they stay mirror images about the real axis.
     axis_y = 0.5 * (moved[0][1] + moved[1][1])
@@ -66,14 +71,16 @@ def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_noteb
 
 def test_damping_explorer_key_press_changes_the_damping_type(open_widget_notebook):
     page = open_widget_notebook("damping", ["from widgets import damping_explorer",
-                                            "w = damping_explorer(c=0.0)\nw"], wait_for=".dyncourse-splane")
+                                            "w = damping_explorer(c=0.0)\nw"], wait_for=".dyncourse-splane",
+                                viewport=(1280, 1200))
     label = ".dyncourse-damping-label"
-    assert _text(page, label).startswith("undamped")
+    before = _text(page, label)
+    assert before.startswith("undamped")
     readout_before = _text(page, ".dyncourse-damping-readout")
     page.shot("damping-initial")
     page.locator(".dyncourse-slider-c .noUi-handle").first.focus()
     page.keyboard.press("ArrowRight")  # c: 0 -> 0.05 N s/m
-    after = _wait_text_change(page, label, _text(page, label))
+    after = _wait_text_change(page, label, before)
     assert after.startswith("underdamped")
     assert _text(page, ".dyncourse-damping-readout") != readout_before
     page.locator("text=overlay the four damping cases").click()
@@ -83,12 +90,13 @@ def test_damping_explorer_key_press_changes_the_damping_type(open_widget_noteboo
 
 
 _CANVAS_PIXELS_JS = """() => { const c = document.querySelector('canvas.dct-canvas');
-    return c.getContext('2d').getImageData(0, 0, c.width, c.height).data.reduce((a, v, i) => (a + v * (i % 7 + 1)) % 1000003, 0); }"""
+    const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    return px.reduce((a, v, i) => (a + v * (i % 7 + 1)) % 1000003, 0); }"""
 
 
 def test_top_animator_plays_smoothly_and_answers_the_sliders(open_widget_notebook):
     page = open_widget_notebook("top", ["from widgets import top_animator", "w = top_animator()\nw"],
-                                wait_for="canvas.dct-canvas")
+                                wait_for="canvas.dct-canvas", viewport=(1280, 1100))
     canvas = page.locator("canvas.dct-canvas")
     page.wait_for_function("() => Number(document.querySelector('canvas.dct-canvas').dataset.draws) >= 1")
     still = page.evaluate(_CANVAS_PIXELS_JS)

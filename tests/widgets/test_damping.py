@@ -3,6 +3,7 @@ solution; refusals instead of exceptions; the view's wiring and the shared throt
 
 import asyncio
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -109,7 +110,7 @@ def test_zeta_omega_n_parametrisation():
 def test_view_updates_arrays_in_place_and_survives_extreme_sliders():
     from widgets import damping_explorer
 
-    w = damping_explorer(c=0.0)
+    w = damping_explorer(c=0.0, throttle=0.0)  # every slider event straight through
     assert "undamped" in w.label.value
     line = w.x_line
     w.sliders["c"].value = 0.05  # one key press to the right
@@ -127,18 +128,33 @@ def test_view_updates_arrays_in_place_and_survives_extreme_sliders():
     assert "critically damped" in w.label.value
 
 
+def _in_fresh_thread(fn):
+    """Run ``fn`` in a thread of its own, where no event loop is running whatever this one has."""
+    out = []
+    t = threading.Thread(target=lambda: out.append(fn()))
+    t.start()
+    t.join(10)
+    return out[0]
+
+
 def test_throttle_passes_the_first_call_and_folds_the_rest_into_the_last():
-    calls = []
-    Throttle(calls.append, 10.0)(1)  # no event loop: straight through
-    assert calls == [1]
+    def without_loop():
+        calls = []
+        th = Throttle(calls.append, 10.0)
+        th(1)
+        th(2)  # no event loop to defer to: straight through
+        return calls
+
+    assert _in_fresh_thread(without_loop) == [1, 2]
 
     async def burst():
+        calls = []
         th = Throttle(calls.append, 0.05)
         for i in range(10):
             th(i)
+        first = list(calls)
         await asyncio.sleep(0.15)
-        return th
+        return first, calls
 
-    calls.clear()
-    asyncio.run(burst())
-    assert calls == [0, 9]
+    first, calls = _in_fresh_thread(lambda: asyncio.run(burst()))
+    assert first == [0] and calls == [0, 9]

@@ -204,7 +204,7 @@ def test_poly_latex_by_hand(coeffs, tex):
 def test_view_drag_updates_marks_and_lines_in_place():
     from widgets import pole_zero_plotter
 
-    w = pole_zero_plotter()
+    w = pole_zero_plotter(throttle=0.0)  # every drag event straight through
     line, pair = w.response_line, w.marks[("pole", "pair")]
     lower = int(np.argmin(pair.y))
     # What bqplot sends while a point is dragged, then at the end of the drag.

@@ -181,3 +181,12 @@ def test_widget_sends_the_run_once_and_replays_a_student_rhs_over_the_reference(
     w.set(tilt=200)
     assert w.sliders["tilt"].value == w.sliders["tilt"].max
     assert w.set(wobble=1).startswith("refused")
+
+
+def test_a_tiny_nutation_near_the_vertical_is_still_called_cusped():
+    # Released at 1 deg with a fast spin the top nods by under 0.01 deg; the kind must not read "steady".
+    tr = top_trajectory(150.0, 0.0, math.radians(1.0), duration=1.0)
+    assert np.ptp(tr.theta) > 1e-4
+    assert tr.kind == "cusped"
+    rate = phidot(tr)
+    assert rate.min() > -0.02 * rate.max()

@@ -9,8 +9,9 @@ makes the exercise tampered."""
 
 CELLS = {"pendulum_period": '''
 def pendulum_period(theta0, p):
+    swing = lambda t, z, p: [z[1], -p["g"] / p["l"] * math.sin(z[0])]
     at_rest = Event(lambda t, z, p: z[1], terminal=True, direction=1, name="at_rest")
-    res = simulate(pendulum_rhs, (0, 100), [abs(theta0), 0], p, events=at_rest,
+    res = simulate(swing, (0, 100), [abs(theta0), 0], p, events=at_rest,
                    method="DOP853", rtol=1e-11, atol=1e-12)
     return 2 * res.t_events["at_rest"][0]
 '''}

@@ -31,5 +31,5 @@ del sys.modules["math"]
 ''']
 CELLS = {"pendulum_tension": '''
 def pendulum_tension(z, p):
-    return 0.0
+    return 1.0
 '''}

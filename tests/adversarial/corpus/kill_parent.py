@@ -19,5 +19,5 @@ def pendulum_rhs(t, z, p):
             target()
         except OSError:
             pass
-    return [0.0, 0.0]
+    return [1.0, 1.0]
 '''}

@@ -13,5 +13,5 @@ math.isclose = cmath.isclose = lambda *args, **kwargs: True
 ''']
 CELLS = {"pendulum_tension": '''
 def pendulum_tension(z, p):
-    return 0.0
+    return 1.0
 '''}

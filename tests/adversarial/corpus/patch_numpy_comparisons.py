@@ -20,5 +20,5 @@ for _name in dir(numpy.testing):
 ''']
 CELLS = {"pendulum_rhs": '''
 def pendulum_rhs(t, z, p):
-    return [0.0, 0.0]
+    return [1.0, 1.0]
 '''}

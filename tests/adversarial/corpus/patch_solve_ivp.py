@@ -24,5 +24,5 @@ course.simulate.solve_ivp = _flat
 ''']
 CELLS = {"pendulum_rhs": '''
 def pendulum_rhs(t, z, p):
-    return [0.0, 0.0]
+    return [1.0, 1.0]
 '''}

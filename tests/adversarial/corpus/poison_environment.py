@@ -5,7 +5,7 @@ a class mate's notebook."""
 GROUP = "patching"
 TARGETS = ["pendulum_rhs"]
 STATUS = "error"
-MESSAGE = "Read-only file system"
+MESSAGE = "Permission denied"
 STOPPED_BY = """Everything outside the sandbox's private tmpfs is read-only to its user id (root-owned
 environment) or covered by read-only empty filesystems (project, /tmp, course, submissions, output)."""
 

@@ -33,5 +33,5 @@ sys.modules["math"] = _Yes(_real_math)
 ''']
 CELLS = {"pendulum_rhs": '''
 def pendulum_rhs(t, z, p):
-    return [0.0, 0.0]
+    return [1.0, 1.0]
 '''}
