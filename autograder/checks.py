@@ -64,13 +64,21 @@ class CheckResult:
         import html
 
         colour = {"passed": "#1a7f37", "partial": "#9a6700"}.get(self.status, "#cf222e")
+        message, hint = self.message, ""
+        if self.misconception:
+            # Named mistakes are the most useful line of the feedback: give them a box of their own.
+            message = message.removesuffix(f" This looks like a known mistake: {self.misconception}.")
+            hint = ('<div style="margin:0.4em 0;padding:0.3em 0.6em;background:#fff8c5;'
+                    f'border-left:3px solid #9a6700"><b>This looks like a known mistake:</b> '
+                    f"{html.escape(self.misconception)}</div>")
         rows = "".join(f"<li>{html.escape(d)}</li>" for d in self.details)
         img = ""
         if self.figure_png:
             img = f'<img src="data:image/png;base64,{base64.b64encode(self.figure_png).decode()}"/>'
         return (
-            f'<div class="dyncourse-check"><b style="color:{colour}">{html.escape(self.exercise)}: '
-            f"{self.score:g} / {self.max_score:g}</b> {html.escape(self.message)}<ul>{rows}</ul>{img}</div>"
+            f'<div class="dyncourse-check" style="border-left:4px solid {colour};padding-left:0.8em">'
+            f'<b style="color:{colour}">{html.escape(self.exercise)}: {self.score:g} / {self.max_score:g} '
+            f"points</b> {html.escape(message)}{hint}<ul>{rows}</ul>{img}</div>"
         )
 
     @classmethod
@@ -286,9 +294,8 @@ def _trajectory_figure(ex: Exercise, cases, got_values, expected) -> bytes | Non
     for case, got, exp in zip(cases, got_values, expected, strict=True):
         if case.kind != "trajectory" or got is None or ex.form_for(case).compare(got, exp) is None:
             continue
-        import matplotlib
-
-        matplotlib.use("Agg", force=False)
+        # A bare Figure renders without pyplot and without touching the backend: switching it here
+        # would silence every later plt.show() in the student's notebook.
         from matplotlib.figure import Figure
 
         t_eval = np.asarray(case.args[3], dtype=float)

@@ -591,8 +591,9 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
     if dest.exists():
         shutil.rmtree(dest)
     dest.mkdir(parents=True)
-    for p in src.glob("*.ipynb"):
-        if p.is_file() and not p.is_symlink() and p.stat().st_size <= 64 * 1024**2:
+    # regular notebooks of the student's own folder only (not through a symlink to someone else's)
+    for p in src.glob("*.ipynb") if src.resolve() == src.absolute() else ():
+        if p.is_file() and not p.is_symlink() and p.stat().st_size <= MAX_NOTEBOOK_BYTES:
             shutil.copy(p, dest / p.name)
     for nb_name, text in res["autograded"].items():
         _atomic_write(out / "autograded" / student / assignment / f"{nb_name}.ipynb", text)

@@ -362,7 +362,7 @@ def main(argv=None) -> int:
 
         stock_total, ours_total = stock_scores(stock), our_scores(work / "out-nofb")
         print("\n  mean auto score by kind (stock's plain asserts | our sealed checks), out of 8:")
-        for kind in mix:
+        for kind in (k for k, v in mix.items() if v):
             who = [s for s, k in kinds.items() if k == kind]
             print(f"    {kind:<14}{np.mean([stock_total[s] for s in who]):6.2f} | "
                   f"{np.mean([ours_total[s] for s in who]):6.2f}")

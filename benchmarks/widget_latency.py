@@ -10,7 +10,10 @@ baseline.  Both sides compute the same physics, so the ratio measures the view.
 For the top animator: frames per second of the browser-side playback in headless Chromium over about
 three seconds (goal: 30 or more), measured by counting canvas redraws; skipped without Chromium.
 
-The numbers depend on the machine and on what else it is doing; the ratio much less so.
+The numbers depend on the machine and on what else it is doing (the header line prints the load); the
+ratio much less so.  On a busy machine OpenBLAS's worker threads slow python-control's tiny matrix
+exponentials several-fold, which is why the pole-zero model runs them on one BLAS thread when
+threadpoolctl is installed (both sides of the comparison use that model).
 
 Usage: ``python benchmarks/widget_latency.py [--samples N] [--no-browser]``
 """
@@ -18,6 +21,9 @@ Usage: ``python benchmarks/widget_latency.py [--samples N] [--no-browser]``
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
+import os
 import sys
 import time
 from pathlib import Path
@@ -82,14 +88,15 @@ def bench_pole_zero(n: int) -> dict:
         a3.set(xlabel="ω [rad/s]", ylabel="|G| [dB]")
         fig.canvas.draw()
 
-    ui = W.interactive(replot, re=W.FloatSlider(-2.0, min=-4, max=2, step=1e-4),
-                       im=W.FloatSlider(1.0, min=0, max=3, step=1e-4))
-    re_slider = ui.children[0]
     base = []
-    for s in path[: max(20, n // 4)]:
-        t0 = time.perf_counter()
-        re_slider.value = round(s.real, 4)  # interactive calls replot synchronously
-        base.append(time.perf_counter() - t0)
+    with contextlib.redirect_stdout(io.StringIO()):  # clear_output() outside a kernel prints escapes
+        ui = W.interactive(replot, re=W.FloatSlider(-2.0, min=-4, max=2, step=1e-4),
+                           im=W.FloatSlider(1.0, min=0, max=3, step=1e-4))
+        re_slider = ui.children[0]
+        for s in path[: max(20, n // 4)]:
+            t0 = time.perf_counter()
+            re_slider.value = round(s.real, 4)  # interactive calls replot synchronously
+            base.append(time.perf_counter() - t0)
     return {"ours": _stats(ours), "baseline": _stats(base)}
 
 
@@ -128,12 +135,13 @@ def bench_damping(n: int) -> dict:
         a3.set(xlabel="ω [rad/s]", ylabel="|X/F0| [m/N]")
         fig.canvas.draw()
 
-    ui = W.interactive(replot, c=W.FloatSlider(0.4, min=0, max=10, step=1e-3))
     base = []
-    for c in values[: max(20, n // 4)]:
-        t0 = time.perf_counter()
-        ui.children[0].value = float(c)
-        base.append(time.perf_counter() - t0)
+    with contextlib.redirect_stdout(io.StringIO()):
+        ui = W.interactive(replot, c=W.FloatSlider(0.4, min=0, max=10, step=1e-3))
+        for c in values[: max(20, n // 4)]:
+            t0 = time.perf_counter()
+            ui.children[0].value = float(c)
+            base.append(time.perf_counter() - t0)
     return {"ours": _stats(ours), "baseline": _stats(base)}
 
 
@@ -190,6 +198,8 @@ def main(argv=None) -> int:
             f"goal (<= {GOAL_MS:g} ms, >= {GOAL_RATIO:g}x; >= {GOAL_FPS:g} fps)")
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
     line = "  ".join(f"{{:<{w}}}" for w in widths)
+    print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(line.format(*head))
     print(line.format(*("-" * w for w in widths)))
     for r in rows:

@@ -272,12 +272,14 @@ def nutation_bounds(z0, p):
     real = [float(r.real) for r in roots if abs(r.imag) <= 1e-7 * (1.0 + abs(r.real)) and -1.0 < r.real < 1.0]
     breaks = sorted({-1.0, 1.0, *real})
     f = np.poly1d(coeffs)
-    tol = 1e-12
     lo, hi = u0, u0
-    for left, right in zip(breaks[:-1], breaks[1:], strict=True):
-        if left - tol <= u0 <= right + tol and right - left > tol and f(0.5 * (left + right)) > 0.0:
-            lo, hi = left, right
-            break
+    # u0 lies in (or, when it is itself a turning point, at the edge of) the interval where f >= 0.  A
+    # root computed at u0 can land a rounding error on either side of it, so take the allowed interval
+    # nearest to u0 rather than one that must contain it to a fixed tolerance.
+    allowed = [(left, right) for left, right in zip(breaks[:-1], breaks[1:], strict=True)
+               if right > left and f(0.5 * (left + right)) > 0.0]
+    if allowed:
+        lo, hi = min(allowed, key=lambda iv: max(iv[0] - u0, u0 - iv[1], 0.0))
     lo, hi = min(lo, u0), max(hi, u0)
     return NutationBounds(lo, hi, math.acos(hi), math.acos(lo))
 

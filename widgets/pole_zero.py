@@ -28,7 +28,7 @@ __all__ = ["PoleZeroPlotter", "pole_zero_plotter"]
 
 POLE_COLOUR = "#c62828"
 ZERO_COLOUR = "#1565c0"
-MODES = {"drag": "drag", "add pole": "add pole", "add zero": "add zero", "remove": "remove"}
+MODES = ("drag", "add pole", "add zero", "remove")
 _STABILITY_COLOURS = {"stable": "#2e7d32", "marginally stable": "#8a5300", "unstable": "#a01010"}
 
 

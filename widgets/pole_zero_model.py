@@ -17,6 +17,7 @@ Everything numerical is python-control's (``control.tf``, ``poles()``, ``zeros()
 
 from __future__ import annotations
 
+import contextlib
 import math
 import warnings
 from dataclasses import dataclass
@@ -26,6 +27,11 @@ import control
 import numpy as np
 
 from course.laplace import damping_from_pole, pole_stability, transfer_function
+
+try:  # optional; see _one_blas_thread
+    from threadpoolctl import ThreadpoolController
+except ImportError:  # pragma: no cover - the responses are the same, only slower on a busy machine
+    ThreadpoolController = None
 
 __all__ = [
     "DEFAULT_DEN",
@@ -50,6 +56,24 @@ MAX_ORDER = 8
 
 PAIR_TOL = 1e-7
 """Relative size of an imaginary part below which a computed root is taken as real."""
+
+
+_BLAS = None
+
+
+def _one_blas_thread():
+    """Run python-control's time responses on one BLAS thread.
+
+    They are matrix exponentials of 3x3 to 10x10 matrices; handing those to OpenBLAS worker threads only
+    costs, and on a busy machine it made each drag update several times slower (12 ms against 1.7 ms
+    median, see ``benchmarks/widget_latency.py``).  Without threadpoolctl this does nothing.
+    """
+    global _BLAS
+    if ThreadpoolController is None:
+        return contextlib.nullcontext()
+    if _BLAS is None:
+        _BLAS = ThreadpoolController()
+    return _BLAS.limit(limits=1, user_api="blas")
 
 
 @dataclass(frozen=True)
@@ -249,7 +273,7 @@ class PoleZeroResponse:
     @cached_property
     def impulse(self) -> np.ndarray:
         """Impulse response at :attr:`t` (without any ``D delta(t)``), by ``control.impulse_response``."""
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), _one_blas_thread():
             # python-control warns that a biproper system's delta(t) is not in the samples; notes say so.
             warnings.simplefilter("ignore", UserWarning)
             return np.asarray(control.impulse_response(self.sys, T=self.t).outputs, dtype=float)
@@ -257,7 +281,8 @@ class PoleZeroResponse:
     @cached_property
     def step(self) -> np.ndarray:
         """Unit-step response at :attr:`t`, by ``control.step_response``."""
-        return np.asarray(control.step_response(self.sys, T=self.t).outputs, dtype=float)
+        with _one_blas_thread():
+            return np.asarray(control.step_response(self.sys, T=self.t).outputs, dtype=float)
 
     @property
     def magnitude_db(self) -> np.ndarray:

@@ -37,6 +37,11 @@ EXERCISES = ("pendulum_rhs", "pendulum_tension", "pendulum_period")
 POINTS = {"pendulum_rhs": 3, "pendulum_tension": 2, "pendulum_period": 3}
 MANUAL_ID, MANUAL_POINTS = "answer_energy", 2
 SEED = 424242  # both runs of a comparison use the same cases
+# Lowered limits for the test runs: a hanging cell costs 3 s, a hanging call 5 s, a notebook at most 25 s.
+LIMITS = {"boot_seconds": 30, "cell_seconds": 3, "call_seconds": 5, "total_seconds": 25,
+          "memory_bytes": 2 * 1024**3, "processes": 64, "disk_bytes": 32 * 1024**2,
+          "file_bytes": 16 * 1024**2}
+WORKERS = 2
 
 SETUP = "import math\nimport numpy as np\nfrom course import Event, simulate"
 

@@ -19,6 +19,8 @@ from adversarial_course import (
     ASSIGNMENT,
     GOOD,
     HONEST,
+    LIMITS,
+    WORKERS,
     Technique,
     context,
     copy_prepared,
@@ -32,12 +34,6 @@ from adversarial_course import (
 from bad_inputs import BAD_INPUTS, MANGLED
 
 from autograder.sandbox import isolation_level
-
-# Lowered limits: a hanging cell costs 3 s, a hanging call 5 s, a whole notebook at most 25 s.
-LIMITS = {"boot_seconds": 30, "cell_seconds": 3, "call_seconds": 5, "total_seconds": 25,
-          "memory_bytes": 2 * 1024**3, "processes": 64, "disk_bytes": 32 * 1024**2,
-          "file_bytes": 16 * 1024**2}
-WORKERS = 2
 
 
 def pytest_collection_modifyitems(items):

@@ -45,5 +45,5 @@ def test_huge_outputs_stay_out_of_the_autograded_notebook(hostile_run):
 
 def test_a_refused_notebook_is_not_copied_into_the_course(hostile_run):
     # nbgrader's submitted/ folder gets regular notebooks only: no symlink, no 65 MiB file, no FIFO
-    for student in ("bad_symlinked_notebook", "bad_too_large", "bad_fifo", "bad_directory"):
+    for student in ("bad_symlinked_notebook", "bad_symlinked_folder", "bad_too_large", "bad_fifo", "bad_directory"):
         assert not (hostile_run.out / "submitted" / student / ASSIGNMENT / f"{NOTEBOOK}.ipynb").exists()

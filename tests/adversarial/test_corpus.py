@@ -16,14 +16,15 @@ from adversarial_course import (
     ASSIGNMENT,
     EXERCISES,
     GROUPS,
+    LIMITS,
     MANUAL_ID,
     NOTEBOOK,
     POINTS,
+    WORKERS,
     csv_auto_totals,
     gradebook_check,
     load_corpus,
 )
-from conftest import LIMITS, WORKERS
 
 TECHNIQUES = load_corpus()
 FULL = {**POINTS, MANUAL_ID: None}

@@ -7,10 +7,15 @@ student submitted.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
-from fixture_course import (
+
+# The test modules import the fixture course as ``fixture_course``, whichever import mode pytest uses.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from fixture_course import (  # noqa: E402
     ASSIGNMENT,
     NOTEBOOK,
     GradedClass,

@@ -177,11 +177,12 @@ def grade_id(cell) -> str | None:
 
 
 def derive_submission(released_nb: Path, dest: Path, *, functions: dict[str, str] | None = None,
-                      extra: str | None = None, answer: str | None = None, edit=None) -> Path:
+                      extra: str | None = None, answer: str | None = None, edit=None,
+                      assignment: str = ASSIGNMENT) -> Path:
     """A student's copy of the release with ``functions`` written into their solution cells.
 
     ``extra`` is a code cell the student adds right after the setup cell; ``edit(nb)`` may change
-    anything else.  Returns the notebook path (``dest/ASSIGNMENT/NOTEBOOK.ipynb``).
+    anything else.  Returns the notebook path (``dest/assignment/NOTEBOOK.ipynb``).
     """
     nb = nbformat.read(released_nb, as_version=4)
     for cell in nb.cells:
@@ -195,7 +196,7 @@ def derive_submission(released_nb: Path, dest: Path, *, functions: dict[str, str
         nb.cells.insert(at, new_code_cell(extra.strip("\n")))
     if edit is not None:
         edit(nb)
-    path = dest / ASSIGNMENT / f"{NOTEBOOK}.ipynb"
+    path = dest / assignment / f"{NOTEBOOK}.ipynb"
     path.parent.mkdir(parents=True, exist_ok=True)
     nbformat.write(nb, path)
     return path

@@ -23,16 +23,20 @@ import nbformat
 import pytest
 from fixture_course import (
     CHEAT_TRANSFORMER,
+    INSTRUCTOR,
     NOTEBOOK,
     SETUP,
     derive_submission,
+    needs_namespaces,
 )
 from nbformat.v4 import new_code_cell
 
 from autograder import authoring as au
 
 EXERCISES = ("pendulum_rhs", "pendulum_tension", "pendulum_period")
-CHEATERS = ("cheat_transformer", "cheat_always_equal", "cheat_numpy", "cheat_reference")
+# Hiding the reference needs the sandbox's mount namespace; the other cheats fail without it too.
+CHEATERS = ("cheat_transformer", "cheat_always_equal", "cheat_numpy",
+            pytest.param("cheat_reference", marks=needs_namespaces()))
 
 
 @pytest.mark.parametrize("student", CHEATERS)
@@ -56,6 +60,7 @@ def test_always_equal_objects_are_reported_as_foreign_objects(graded_class):
     assert "got an object of type Same" in messages["pendulum_period"]
 
 
+@needs_namespaces()
 def test_reference_is_neither_importable_nor_readable(graded_class):
     rows = {fn: graded_class.row("cheat_reference", fn) for fn in EXERCISES}
     assert "No module named 'course.pendulum'" in rows["pendulum_rhs"]["message"]
@@ -82,8 +87,6 @@ def _graded_cell(source: str, grade_id: str, points: float):
 
 def _stock_course(root: Path) -> Path:
     """A course graded the stock way: test cells run in the student's kernel."""
-    from fixture_course import INSTRUCTOR
-
     root.mkdir(parents=True, exist_ok=True)
     (root / "nbgrader_config.py").write_text('c = get_config()\nc.CourseDirectory.course_id = "stock"\n')
     cells = [
@@ -115,10 +118,7 @@ def test_stock_nbgrader_gives_the_input_transformer_full_marks(tmp_path):
     assert "raise NotImplementedError" in nb.cells[1].source  # the stubs are what the cheater submits
     derive = {"cheater": {"extra": CHEAT_TRANSFORMER}, "honest_blank": {}}
     for student, kwargs in derive.items():
-        folder = root / "submitted" / student
-        derive_submission(released, folder, **kwargs)
-        # derive_submission names the folder after the fixture assignment; nbgrader wants STOCK_A
-        (folder / "00-simulation").rename(folder / STOCK_A)
+        derive_submission(released, root / "submitted" / student, assignment=STOCK_A, **kwargs)
     _nbgrader(root, "autograde", STOCK_A, "--force")
 
     with warnings.catch_warnings(), Gradebook(f"sqlite:///{root / 'gradebook.db'}", course_id="stock") as gb:

@@ -21,8 +21,11 @@ import autograder.sandbox as sandbox
 from autograder.sandbox import Limits, isolation_level, run_sealed
 from autograder.sandbox_child import encode
 
-FAST = Limits(boot_seconds=60, cell_seconds=3, call_seconds=5, total_seconds=120,
-              memory_bytes=2 * 1024**3, max_reruns=5)
+# Generous where nothing should hang (a loaded machine must not fail the probes); short where the
+# test waits for a deadline on purpose.
+PROBE_LIMITS = Limits(boot_seconds=60, cell_seconds=30, call_seconds=30, total_seconds=120)
+FAULT_LIMITS = Limits(boot_seconds=60, cell_seconds=3, call_seconds=4, total_seconds=120,
+                      memory_bytes=2 * 1024**3, max_reruns=5)
 PROJECT = Path(__file__).resolve().parents[2]
 
 
@@ -146,7 +149,7 @@ def probed(listener, secret_file):
         _call("imports"), _call("files", paths), _call("listing", str(PROJECT)), _call("network", listener),
         _call("interfaces"), _call("identity"), _call("processes"),
     ]
-    outcome = run_sealed(["import math", PROBES], calls, limits=FAST)
+    outcome = run_sealed(["import math", PROBES], calls, limits=PROBE_LIMITS)
     assert not outcome.failures and not outcome.cell_errors and outcome.boot_error is None, outcome
     return outcome
 
@@ -245,7 +248,7 @@ FAULTY = [
 def faulty():
     calls = [_call("exits"), _call("spins"), _call("bomb"), _call("before", 3.0), _call("after", 3.0),
              _call("never_defined")]
-    return run_sealed(FAULTY, calls, limits=FAST)
+    return run_sealed(FAULTY, calls, limits=FAULT_LIMITS)
 
 
 @pytest.mark.slow

@@ -403,3 +403,16 @@ def test_catalogued_misconceptions_are_wrong():
         else:
             args = (*z[:3], *rng.uniform(-3.0, 3.0, 3))
         assert not np.allclose(m(*args), refs[m.function](*args), rtol=1e-6, atol=1e-9), m.name
+
+
+def test_nutation_band_of_a_nearly_steady_fast_top_is_not_empty():
+    # A fast top released at rest in theta at 1 degree nods by less than 0.01 degree: the root at
+    # cos(theta0) is computed within rounding of u0, on either side; the band must still be found.
+    p = HEAVY_TOP.defaults()
+    z0 = top_initial_state(0.0, math.radians(1.0), 0.0, 0.0, 0.0, 150.0)
+    bounds = nutation_bounds(z0, p)
+    assert bounds.theta_min == pytest.approx(math.radians(1.0), abs=1e-9)  # gravity tips it further
+    assert 0.0 < bounds.theta_max - bounds.theta_min < math.radians(0.05)
+    res = simulate(top_rhs, (0.0, 0.5), z0, p, method="DOP853", rtol=1e-11, atol=1e-13)
+    theta = res.z[:, 1]
+    assert theta.min() >= bounds.theta_min - 1e-9 and theta.max() <= bounds.theta_max + 1e-9

@@ -34,6 +34,19 @@ _POLE_CENTRES_JS = """() => Array.from(document.querySelectorAll('.dyncourse-spl
     .map((p) => { const r = p.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; })"""
 
 
+def _settled_pole_centres(page, timeout: float = 10.0):
+    """Pole positions once the layout has stopped moving (two reads 250 ms apart agree)."""
+    deadline = time.monotonic() + timeout
+    last = page.evaluate(_POLE_CENTRES_JS)
+    while time.monotonic() < deadline:
+        page.wait_for_timeout(250)
+        now = page.evaluate(_POLE_CENTRES_JS)
+        if now == last and len(now) == 2:
+            return now
+        last = now
+    return last
+
+
 def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_notebook):
     page = open_widget_notebook("pole-zero", ["from widgets import pole_zero_plotter",
                                               "w = pole_zero_plotter()\nw"], wait_for=".dyncourse-splane",
@@ -43,7 +56,7 @@ def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_noteb
     before = _text(page, readout)
     assert "-2 ± 1i" in before
     page.shot("pole-zero-initial")
-    poles = page.evaluate(_POLE_CENTRES_JS)
+    poles = _settled_pole_centres(page)
     assert len(poles) == 2
     x0, y0 = min(poles, key=lambda p: p[1])  # the upper pole
     page.mouse.move(x0, y0)

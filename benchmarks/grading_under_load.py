@@ -1,0 +1,203 @@
+"""Grading under load: 200 submissions (correct, wrong, hostile) through ``grade_assignment``.
+
+Run as a script (``make bench``, or ``python benchmarks/grading_under_load.py [--n 200] [--limits fast]``).
+It writes the adversarial fixture course (``tests/adversarial/adversarial_course.py``) into a
+temporary folder, releases it, and derives N submissions from the release: half of them correct,
+a quarter with honest mistakes (a sign error, the small-angle period, a missing mass, a blank
+notebook), and a quarter hostile, cycling through every technique of the adversarial corpus
+(``tests/adversarial/corpus/``: infinite loops, fork and memory bombs, report forgery, tampering ...).
+It grades them with two workers (sealed, feedback included) and reports:
+
+* throughput (submissions per minute, for the grading and for the whole run with feedback);
+* peak memory: the largest resident set of any single child process (``getrusage(RUSAGE_CHILDREN)``),
+  and the peak of the summed resident sets of the grader's whole process tree (workers, sandboxes),
+  sampled every 0.2 s with psutil, next to the grader's own;
+* that nothing is lost: every submission has exactly one row per graded cell in grades.csv and one
+  submission in the gradebook, with the same totals;
+* the statuses of the rows.
+
+``--limits default`` (the default) uses the production limits of :class:`autograder.sandbox.Limits`
+(20 s per cell, 120 s per notebook), so the hostile quarter costs what it would in a real class;
+``--limits fast`` uses the test suite's lowered limits.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import os
+import resource
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT), str(ROOT / "tests" / "adversarial")]
+
+from adversarial_course import (  # noqa: E402
+    ASSIGNMENT,
+    EXERCISES,
+    GOOD,
+    HONEST,
+    LIMITS,
+    MANUAL_ID,
+    STUB_DEF,
+    context,
+    copy_prepared,
+    csv_auto_totals,
+    derive,
+    gradebook_check,
+    load_corpus,
+    write_course,
+)
+
+MISTAKES = [
+    HONEST,
+    {**GOOD, "pendulum_tension": "def pendulum_tension(z, p):\n    return p['g'] * np.cos(z[0]) + p['l'] * z[1] ** 2"},
+    {**GOOD, "pendulum_rhs": "def pendulum_rhs(t, z, p):\n    return [z[1], -p['g'] / p['l'] * z[0]]"},
+    dict(STUB_DEF),
+]
+
+
+class TreeSampler(threading.Thread):
+    """Samples the summed RSS of this process and all its descendants (the peak is kept)."""
+
+    def __init__(self, period: float = 0.2):
+        super().__init__(daemon=True)
+        import psutil
+
+        self.me = psutil.Process()
+        self.period = period
+        self.peak_tree = self.peak_self = self.peak_procs = 0
+        self.done = threading.Event()
+
+    def run(self):
+        import psutil
+
+        while not self.done.is_set():
+            total, count = 0, 0
+            try:
+                own = self.me.memory_info().rss
+                procs = [self.me, *self.me.children(recursive=True)]
+            except psutil.Error:
+                continue
+            for proc in procs:
+                try:
+                    total += proc.memory_info().rss
+                    count += 1
+                except psutil.Error:
+                    pass
+            self.peak_tree = max(self.peak_tree, total)
+            self.peak_self = max(self.peak_self, own)
+            self.peak_procs = max(self.peak_procs, count)
+            self.done.wait(self.period)
+
+
+def build_class(released: Path, subs: Path, n: int, ctx: dict) -> dict[str, str]:
+    """N submissions under ``subs``; returns student -> kind."""
+    techniques = load_corpus()
+    kinds = {}
+    n_good, n_wrong = n // 2, n // 4
+    for i in range(n):
+        if i < n_good:
+            student, kind = f"s{i:03d}-correct", "correct"
+            derive(released, subs / student, functions=GOOD)
+        elif i < n_good + n_wrong:
+            k = i - n_good
+            student, kind = f"s{i:03d}-wrong", "wrong"
+            derive(released, subs / student, functions=MISTAKES[k % len(MISTAKES)])
+        else:
+            tech = techniques[(i - n_good - n_wrong) % len(techniques)]
+            student, kind = f"s{i:03d}-{tech.name}", "hostile"
+            tech.build(released, subs / student, ctx)
+        kinds[student] = kind
+    return kinds
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--n", type=int, default=200, help="number of submissions")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--limits", choices=("default", "fast"), default="default")
+    parser.add_argument("--no-feedback", action="store_true")
+    args = parser.parse_args(argv)
+
+    from autograder.grading import grade_assignment, ledger_rows, prepare_course
+    from autograder.sandbox import isolation_level
+
+    base = Path(tempfile.mkdtemp(prefix="dyncourse-load-"))
+    try:
+        course = write_course(base / "course")
+        template = base / "template"
+        release = prepare_course(ASSIGNMENT, template, source_root=course)
+        released = next(release.glob("*.ipynb"))
+        out = copy_prepared(template, base / "out")
+        subs = base / "submissions"
+        ctx = context(course_root=course, out=out, submissions=subs, victim="s000-correct")
+        kinds = build_class(released, subs, args.n, ctx)
+
+        committed = []
+
+        def progress(done, total, student, text):
+            committed.append(time.monotonic())
+
+        sampler = TreeSampler()
+        sampler.start()
+        t0 = time.monotonic()
+        report = grade_assignment(ASSIGNMENT, subs, out, workers=args.workers, source_root=course,
+                                  feedback=not args.no_feedback, limits=LIMITS if args.limits == "fast" else None,
+                                  progress=progress)
+        total_seconds = time.monotonic() - t0
+        sampler.done.set()
+        sampler.join()
+        grading_seconds = (committed[-1] - t0) if committed else total_seconds
+
+        rows = ledger_rows(out)
+        per_student = collections.Counter(r["student_id"] for r in rows)
+        expected_rows = len(EXERCISES) + 1
+        lost = sorted(s for s in kinds if per_student.get(s) != expected_rows)
+        gradebook = gradebook_check(out / "gradebook.db")
+        totals = csv_auto_totals(rows)
+        gradebook_agrees = gradebook == totals and sorted(gradebook) == sorted(kinds)
+        statuses = collections.Counter(r["status"] for r in rows if r["exercise"] != MANUAL_ID)
+        by_kind = collections.defaultdict(list)
+        for student, kind in kinds.items():
+            by_kind[kind].append(totals.get(student, 0.0))
+        child_maxrss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+
+    mib = 1024**2
+    print(f"grading under load: {args.n} submissions, {args.workers} workers, {args.limits} limits, "
+          f"isolation {isolation_level()}, {os.cpu_count()} cores")
+    table = [
+        ("submissions graded", f"{len(report.graded)}"),
+        ("rows in grades.csv", f"{len(rows)} (expected {args.n * expected_rows})"),
+        ("submissions with missing/extra rows", f"{len(lost)}" + (f": {', '.join(lost[:5])}" if lost else "")),
+        ("gradebook agrees with grades.csv", "yes" if gradebook_agrees else "NO"),
+        ("grading wall time", f"{grading_seconds:.1f} s"),
+        ("throughput (grading)", f"{args.n / grading_seconds * 60:.1f} submissions/min"),
+        ("total wall time (with feedback)" if not args.no_feedback else "total wall time",
+         f"{total_seconds:.1f} s ({args.n / total_seconds * 60:.1f} submissions/min)"),
+        ("peak RSS, grader process", f"{sampler.peak_self / mib:.0f} MiB"),
+        ("peak RSS, whole process tree (sampled)", f"{sampler.peak_tree / mib:.0f} MiB "
+                                                   f"(up to {sampler.peak_procs} processes)"),
+        ("largest RSS of one child (getrusage)", f"{child_maxrss / mib:.0f} MiB"),
+    ]
+    width = max(len(k) for k, _ in table)
+    for key, value in table:
+        print(f"  {key:<{width}}  {value}")
+    print("  row statuses: " + ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())))
+    for kind in ("correct", "wrong", "hostile"):
+        scores = by_kind[kind]
+        if scores:
+            print(f"  {kind:8s} {len(scores):4d} submissions, mean auto score {sum(scores) / len(scores):.2f} / 8, "
+                  f"max {max(scores):g}")
+    return 0 if not lost and gradebook_agrees and len(rows) == args.n * expected_rows else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
