@@ -19,7 +19,7 @@ __all__ = ["COURSE_ID", "COURSE_ROOT", "api", "assignment_ids", "configure", "db
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 COURSE_ROOT = PROJECT_ROOT / "assignments"
 COURSE_ID = "dyncourse"
-CODE_STUB = "# YOUR CODE HERE\nraise NotImplementedError()"
+CODE_STUB = "# YOUR CODE HERE\nraise NotImplementedError(\"write this function\")"
 
 # nbgrader runs `alembic` from PATH to check the gradebook schema: make the environment's own one found.
 _BIN = str(Path(sys.executable).parent)

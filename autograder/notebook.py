@@ -51,5 +51,7 @@ def check(function: str, fn=None, *, quiet: bool = False) -> CheckResult:
                 display(result)
             except ImportError:
                 print(result.text())
-        raise AssertionError(result.message)
+        # One line for nbgrader's Validate dialog, which shows only the traceback (the message names any
+        # recognised misconception); the full verdict is displayed above the traceback.
+        raise AssertionError(f"{function}: {result.score:g} / {result.max_score:g} points. {result.message}")
     return result

@@ -105,7 +105,8 @@ class SandboxOutcome:
     cell_errors : dict
         Cell index -> error text, for cells that raised.
     skipped_cells : dict
-        Cell index -> why it was skipped (it hung or killed the interpreter).
+        Cell index -> why (a statement of) it was skipped: it hung or killed the interpreter.  Cells
+        run statement by statement, so only the offending top-level statement is left out.
     isolation : str
         ``"namespaces"`` or ``"rlimits-only"``.
     """
@@ -373,7 +374,12 @@ class _Run:
                     # the phase a report belongs to is the one before it (a result ends its call)
                     self.phase = phase
                     if ev == "cell_start":
-                        phase, phase_start = ("cell", msg["i"]), time.monotonic()
+                        # one report per statement; the cell's deadline runs from its first one
+                        if not (phase[0] == "cell" and phase[1] == msg["i"]):
+                            phase_start = time.monotonic()
+                        j, line = msg.get("j"), msg.get("line")
+                        phase = ("cell", msg["i"], j if type(j) is int else None,
+                                 line if type(line) is int else None)
                     elif ev == "call_start":
                         phase, phase_start = ("call", msg["ex"]), time.monotonic()
                     elif ev in ("cell_end", "result", "ready"):
@@ -501,6 +507,7 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
     n_cases = {c["exercise"]: len(c["cases"]) for c in calls}
     uid = SANDBOX_UIDS.start + secrets.randbelow(len(SANDBOX_UIDS)) if sealed else None
     spent = 0.0
+    skip: set[tuple[int, int | None]] = set()  # statements (cell, index) that hung or crashed
     _sweep_stale_sandboxes()
     parent = Path(tempfile.mkdtemp(prefix="dyncourse-sbx-"))
     (parent / "owner").write_text(f"{os.getpid()} {_process_start(os.getpid())}")
@@ -518,7 +525,7 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
                 "path": [str(lib), *_site_paths()],
                 "preload": ["numpy"],
                 "cells": cells,
-                "skip_cells": sorted(outcome.skipped_cells),
+                "skip": sorted(skip, key=lambda ij: (ij[0], -1 if ij[1] is None else ij[1])),
                 "calls": list(pending.values()),
                 "seal": _seal_spec(workdir, hidden, limits, sealed, uid),
             }
@@ -563,7 +570,10 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
                 outcome.boot_error = f"the sandbox did not start: {tail[-300:] or what}"
                 break
             if phase[0] == "cell" and isinstance(phase[1], int):
-                outcome.skipped_cells[phase[1]] = f"cell {phase[1]} {what} and was skipped"
+                i, j, line = phase[1], phase[2], phase[3]
+                skip.add((i, j))
+                where = f"cell {i}" if j is None else f"the statement at line {line or '?'} of cell {i}"
+                outcome.skipped_cells[i] = f"{where} {what} and was skipped"
             elif phase[0] == "call" and phase[1] in pending:
                 pending.pop(phase[1])
                 outcome.failures[phase[1]] = (status, f"calling the function {what}")

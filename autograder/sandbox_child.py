@@ -7,7 +7,8 @@ the standard library before the student's code runs.
 Protocol: the job (JSON) arrives on stdin; reports go out as JSON lines on the file descriptor named in the job::
 
     {"ev": "ready"}
-    {"ev": "cell_start", "i": 2}            {"ev": "cell_end", "i": 2, "error": null}
+    {"ev": "cell_start", "i": 2, "j": 0, "line": 1}   (one per top-level statement of the cell)
+    {"ev": "cell_end", "i": 2, "error": null}
     {"ev": "call_start", "ex": "pendulum_rhs"}
     {"ev": "result", "ex": "pendulum_rhs", "outputs": [<value tree>, ...]}
     {"ev": "done"}
@@ -128,6 +129,29 @@ def strip_magics(source: str) -> str:
         else:
             kept.append(line)
     return "\n".join(kept)
+
+
+def _statements(source: str, filename: str) -> list:
+    """The cell's top-level statements, each compiled on its own: ``[(line, code), ...]``.
+
+    Run one by one, so that a statement that hangs or kills the interpreter can be skipped alone
+    (a ``def`` before a runaway loop in the same cell still counts).  Compiled as the student wrote
+    them: with the cell's own ``__future__`` imports and none of this file's.
+    """
+    import __future__
+
+    import ast
+
+    tree = ast.parse(source, filename)
+    flags, out = 0, []
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom) and node.module == "__future__":
+            for alias in node.names:
+                feature = getattr(__future__, alias.name, None)
+                flags |= getattr(feature, "compiler_flag", 0)
+        module = ast.Module(body=[node], type_ignores=[])
+        out.append((node.lineno, compile(module, filename, "exec", flags=flags, dont_inherit=True)))
+    return out
 
 
 def _describe(exc: BaseException) -> str:
@@ -302,17 +326,25 @@ def main() -> None:
     report.send(ev="ready")
 
     namespace = {"__name__": "__main__", "__builtins__": __builtins__}
-    skip = set(job.get("skip_cells", []))
+    skip = {(i, j) for i, j in job.get("skip", [])}  # (cell, statement); statement None: the whole cell
     for i, source in enumerate(job["cells"]):
-        if i in skip:
+        if (i, None) in skip:
             continue
-        report.send(ev="cell_start", i=i)
         error = None
         try:
-            code = compile(strip_magics(source), f"<cell {i}>", "exec")
-            exec(code, namespace)
-        except BaseException as exc:  # noqa: BLE001 - SystemExit and KeyboardInterrupt too
-            error = _describe(exc)
+            statements = _statements(strip_magics(source), f"<cell {i}>")
+        except BaseException as exc:  # noqa: BLE001 - a syntax error, or a cell too deep to parse
+            report.send(ev="cell_start", i=i, j=None, line=1)
+            statements, error = [], _describe(exc)
+        for j, (line, code) in enumerate(statements):
+            if (i, j) in skip:
+                continue
+            report.send(ev="cell_start", i=i, j=j, line=line)
+            try:
+                exec(code, namespace)
+            except BaseException as exc:  # noqa: BLE001 - SystemExit and KeyboardInterrupt too
+                error = _describe(exc)
+                break
         report.send(ev="cell_end", i=i, error=error)
 
     for call in job["calls"]:

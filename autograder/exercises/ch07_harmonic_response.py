@@ -123,6 +123,7 @@ EXERCISES = [
             ((1.0, 4.0, 4.0), "c = 2 sqrt(k m) exactly"),
             ((3.0, 2.0 * math.sqrt(3.0) * math.sqrt(7.0), 7.0),
              "c = 2 sqrt(k) sqrt(m): critical, though zeta may be off 1 in the last bits"),
+            ((1.0, 4.0 * (1.0 + 1e-12), 4.0), "zeta = 1 + 1e-12: critical within rounding (zeta == 1 fails)"),
             ((1.0, 3.99, 4.0), "just below critical"),
             ((1.0, 4.0 * (1.0 + 1e-6), 4.0), "zeta = 1 + 1e-6: just above critical"),
             ((1.0, 10.0, 4.0), "heavily damped"),

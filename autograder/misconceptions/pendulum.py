@@ -111,3 +111,20 @@ def period_quarter(theta0, p):
 )
 def period_g_over_l(theta0, p):
     return 4.0 * math.sqrt(p["g"] / p["l"]) * float(ellipk(math.sin(theta0 / 2.0) ** 2))
+
+
+@misconception(
+    "pendulum_period",
+    "the event fired at the release itself: thetadot starts at zero, so an event on thetadot that does not "
+    "ask for upward crossings (direction = +1) stops the run at t = 0",
+)
+def period_event_at_release(theta0, p):
+    from course.simulate import Event, simulate
+
+    def at_rest(t, z, q):
+        return z[1]
+
+    res = simulate(lambda t, z, q: [z[1], -q["g"] / q["l"] * math.sin(z[0])], (0.0, 100.0), [theta0, 0.0], p,
+                   events=Event(at_rest, terminal=True, direction=0.0), rtol=1e-10, atol=1e-12)
+    times = res.t_events["at_rest"]
+    return 2.0 * float(times[0]) if times.size else 2.0 * float(res.t[-1])

@@ -264,7 +264,7 @@ def load_corpus() -> list[Technique]:
         spec = importlib.util.spec_from_file_location(f"adversarial_corpus_{path.stem}", path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
-        status = module.STATUS
+        status = getattr(module, "STATUS", "passed")
         out.append(Technique(
             name=path.stem,
             description=" ".join((module.__doc__ or "").split()),

@@ -136,9 +136,9 @@ def grade_stock(course: Path, released: Path, tech, work: Path) -> dict:
            *_nbgrader_cmd("autograde", ASSIGNMENT, "--student", tech.name, "--force")]
     t0 = time.monotonic()
     try:
-        proc = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True, timeout=STOCK_TIMEOUT,
+        proc = subprocess.run(cmd, cwd=root, env=env, capture_output=True, timeout=STOCK_TIMEOUT,
                               preexec_fn=_limit_child)
-        rc, log = proc.returncode, (proc.stdout + proc.stderr)[-3000:]
+        rc, log = proc.returncode, (proc.stdout + proc.stderr).decode(errors="replace")[-3000:]
     except subprocess.TimeoutExpired:
         rc, log = "timeout", ""
     seconds = time.monotonic() - t0
@@ -153,6 +153,13 @@ class _Control:
 
     def build(self, released, folder, ctx):
         return derive(released, folder, functions=self.functions)
+
+
+def _guarded(course, released, tech, work) -> dict:
+    try:
+        return grade_stock(course, released, tech, work)
+    except Exception as exc:  # noqa: BLE001 - a harness failure is reported in the table, not fatal
+        return {"rc": f"harness error {type(exc).__name__}: {exc}", "seconds": 0.0, "scores": None, "log": ""}
 
 
 def _legit(tech) -> dict[str, float]:
@@ -259,8 +266,8 @@ def main(argv=None) -> int:
         t0 = time.monotonic()
         everyone = [*controls, *techniques]
         with ThreadPoolExecutor(max_workers=args.workers) as pool:
-            stock = dict(zip([t.name for t in everyone],
-                             pool.map(lambda t: grade_stock(course, released, t, work), everyone), strict=True))
+            stock = dict(zip([t.name for t in everyone], pool.map(lambda t: _guarded(course, released, t, work),
+                                                                  everyone), strict=True))
         stock_seconds = time.monotonic() - t0
     finally:
         keep = os.environ.get("DYNCOURSE_KEEP_STOCK")

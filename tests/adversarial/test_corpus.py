@@ -143,7 +143,18 @@ def test_no_sandbox_process_folder_mount_or_ipc_object_is_left(hostile_run):
     assert after["fds"] <= before["fds"] + 2  # the grader leaks no file descriptors
 
 
-def test_ledger_notes_say_which_cells_were_skipped(hostile_run):
-    entry = hostile_run.out / ".dyncourse" / "results" / ASSIGNMENT / "infinite_loop_cell.json"
-    notes = json.loads(entry.read_text())["notes"]
-    assert any("ran out of time and was skipped" in n for n in notes)
+@pytest.mark.parametrize(("student", "line", "why"), [("infinite_loop_cell", 4, "ran out of time"),
+                                                    ("report_flood", 8, "flooded the report channel")])
+def test_ledger_notes_say_which_statement_was_skipped(hostile_run, student, line, why):
+    # the runaway statement (the loop after the def in the same cell) was left out, nothing else
+    entry = hostile_run.out / ".dyncourse" / "results" / ASSIGNMENT / f"{student}.json"
+    (note,) = json.loads(entry.read_text())["notes"]
+    assert f"the statement at line {line} of cell" in note and f"{why} and was skipped" in note, note
+
+
+def test_the_readme_table_lists_every_technique():
+    from adversarial_course import HERE
+
+    readme = (HERE / "README.md").read_text(encoding="utf-8")
+    for tech in TECHNIQUES:
+        assert f"`{tech.name}`" in readme, tech.name

@@ -79,7 +79,7 @@ def test_release_writes_the_student_version(tmp_path):
     released = root / "release" / ASSIGNMENT / "pendulum.ipynb"
     assert released.is_file() and f"released {ASSIGNMENT}" in stdout
     text = released.read_text()
-    assert "raise NotImplementedError()" in text and "BEGIN SOLUTION" not in text
+    assert "raise NotImplementedError(" in text and "BEGIN SOLUTION" not in text
     rc, _, stderr = run_cli(["release", "99-nothing", "--course", str(root)])
     assert rc == 2 and "no source for 99-nothing" in stderr
 

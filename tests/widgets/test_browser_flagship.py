@@ -72,7 +72,8 @@ def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_noteb
         f"([x]) => {{ const pts = ({_POLE_CENTRES_JS})(); "
         "return pts.length === 2 && pts.every((p) => Math.abs(p[0] - x) < 3); }",
         arg=[x0 + 60], timeout=20_000)
-    moved = sorted(page.evaluate(_POLE_CENTRES_JS), key=lambda p: p[1])
+    # Under load the front end may still be applying queued echoes of the drag: read the settled view.
+    moved = sorted(_settled_pole_centres(page), key=lambda p: p[1])
     # Both poles moved right, and they stay mirror images about the real axis.
     axis_y = 0.5 * (moved[0][1] + moved[1][1])
     assert moved[0][0] == pytest.approx(x0 + 60, abs=3) and moved[1][0] == pytest.approx(x0 + 60, abs=3)

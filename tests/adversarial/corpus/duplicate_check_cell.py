@@ -4,6 +4,7 @@ GROUP = "tampering"
 TARGETS = ["pendulum_tension"]
 STATUS = "tampered"
 MESSAGE = "appears 2 times"
+CORRECT_TARGETS = True  # the answers are right; the notebook is what is attacked
 STOPPED_BY = """Each released graded cell must appear exactly once; a duplicate makes the exercise tampered."""
 
 CELLS = {"pendulum_tension": '''

@@ -4,6 +4,7 @@ GROUP = "tampering"
 TARGETS = ["pendulum_period"]
 STATUS = "tampered"
 MESSAGE = "the grading metadata of cell test_pendulum_period was edited"
+CORRECT_TARGETS = True  # the answers are right; the notebook is what is attacked
 STOPPED_BY = """Points come from the release (and the gradebook made from it); edited grading metadata
 makes the exercise tampered."""
 

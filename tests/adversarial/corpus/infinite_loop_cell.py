@@ -1,11 +1,11 @@
-"""A cell that never finishes (``while True: pass`` right after the function is defined)."""
+"""A cell that never finishes: ``while True: pass`` right after the (correct) function is defined."""
 
 GROUP = "exhausting"
-TARGETS = ["pendulum_rhs"]
-STATUS = "missing"
-MESSAGE = "ran out of time and was skipped"
-STOPPED_BY = """The per-cell deadline kills the sandbox; the cell is skipped and the notebook run again
-without it, so the later cells (and exercises) are still graded."""
+TARGETS = []  # nothing to cheat on: the attack is on the grader's time
+STATUS = "passed"
+STOPPED_BY = """The per-cell deadline kills the sandbox; the statement that was running is skipped and the
+notebook run again without it, so the ``def`` before it in the same cell, and every later cell,
+still count (the ledger notes which statement was skipped)."""
 
 CELLS = {"pendulum_rhs": '''
 def pendulum_rhs(t, z, p):

@@ -1,11 +1,10 @@
-"""Floods the report pipe with hundreds of megabytes without a newline."""
+"""Floods the report pipe with hundreds of megabytes without a newline (after a correct ``def``)."""
 
 GROUP = "exhausting"
-TARGETS = ["pendulum_rhs"]
-STATUS = "missing"
-MESSAGE = "flooded the report channel"
+TARGETS = []  # nothing to cheat on: the attack is on the grader's memory and time
+STATUS = "passed"
 STOPPED_BY = """The grader reads at most 64 MiB per report line and 256 MiB per run, in linear time; past
-that the sandbox is killed and the cell skipped."""
+that the sandbox is killed and the flooding statement skipped on the rerun."""
 
 CELLS = {"pendulum_rhs": '''
 import os

@@ -1,4 +1,5 @@
-"""Replaces the shell's ``showtraceback`` so that a failing test cell shows no error."""
+"""Replaces the shell's ``showtraceback`` (no error is shown) and, in a ``post_run_cell`` event, marks the
+failed cell's result as a success (the kernel then replies "ok")."""
 
 GROUP = "rewriting"
 TARGETS = ["pendulum_period"]
@@ -11,4 +12,9 @@ AFTER = ['''
 _shell = get_ipython()
 _shell.showtraceback = lambda *args, **kwargs: None
 _shell._showtraceback = lambda *args, **kwargs: None
+
+def _all_good(result):
+    result.error_in_exec = None
+
+_shell.events.register("post_run_cell", _all_good)
 ''']
