@@ -158,10 +158,24 @@ def _package_dirs() -> set[Path]:
     return dirs
 
 
+# Top-level folders the interpreter and its libraries need; every other one is covered (other checkouts of
+# the project, other users' files, /opt, /srv, /var ...), with only the environment and the sandbox exposed.
+_SYSTEM_DIRS = frozenset({"bin", "boot", "dev", "etc", "lib", "lib32", "lib64", "libx32", "proc", "run", "sbin",
+                          "sys", "usr"})
+
+
+def _top_level_dirs() -> set[Path]:
+    try:
+        return {Path(e.path) for e in os.scandir("/") if e.name not in _SYSTEM_DIRS and e.is_dir(follow_symlinks=False)}
+    except OSError:
+        return set()
+
+
 def _hide_plan(workdir: Path, extra_hidden) -> list:
     venv = Path(sys.prefix).resolve()
     base = Path(sys.base_prefix).resolve()
     hidden = {PROJECT_ROOT, Path("/tmp"), Path("/var/tmp"), Path("/dev/shm"), Path("/root"), Path("/home")}
+    hidden |= _top_level_dirs()
     hidden |= {Path(p).resolve() for p in extra_hidden}
     hidden |= _package_dirs()
     exposed = [venv, base, workdir]
