@@ -299,12 +299,28 @@ def _autograded_notebook(submitted, released, layout, results):
     for gid in layout:
         if gid not in seen:
             kept.append(nbformat.from_dict(json.loads(json.dumps(rel_cells[gid]))))
+    def text(cell) -> str:
+        return cell.source if isinstance(cell.source, str) else "".join(cell.source)
+
+    released_text = {text(c) for c in released.cells if c.cell_type in ("markdown", "raw")}
     for cell in kept:
         gid = _cell_grade_id(cell)
         if cell.cell_type == "code" and gid in results and not layout[gid].manual:
             cell.outputs = [_result_output(results[gid])]
+        elif cell.cell_type in ("markdown", "raw") and text(cell) not in released_text:
+            cell.source = escape_student_html(text(cell))
     nb.cells = kept
     return nb
+
+
+def escape_student_html(text: str) -> str:
+    """Neutralise raw HTML in text a student wrote, before it reaches feedback or formgrader pages.
+
+    Markdown passes raw HTML through to the page, so a ``<script>`` or an ``onerror=`` attribute in a
+    written answer would run in the instructor's browser when they grade it.  Escaping ``<`` keeps the
+    text readable (it shows as typed) and leaves the markdown itself (emphasis, lists, maths) working.
+    """
+    return text.replace("&", "&amp;").replace("<", "&lt;")
 
 
 # ---------------------------------------------------------------------------------------------

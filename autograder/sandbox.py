@@ -25,12 +25,14 @@ The grader never imports, calls or trusts student code.  :func:`run_sealed` star
   importable, from a staged copy: the chapter modules, ``autograder`` and ``widgets`` do not exist
   for graded code.
 
-A cell or exercise that hangs or kills the interpreter is skipped and the rest is run again, so a
-crash costs only the exercise it hit.  Everything that comes back over the report channel is
-checked here before the grader reads it: lines that are not well-formed reports are dropped, and
-each output is rebuilt from plain numbers and strings (anything else arrives as "a malformed
-value"), so a forged report can claim outputs -- which are then compared with the reference like
-any other -- but cannot crash or mislead the grader.
+Cells run statement by statement: a top-level statement or an exercise that hangs or kills the
+interpreter is skipped and the rest is run again, so a crash costs only the exercise it hit (a
+``def`` followed by a runaway loop in the same cell still counts).  A report of ``done`` while
+exercises are pending, or a result outside its exercise's calls, is ignored.  Everything that
+comes back over the report channel is checked here before the grader reads it: lines that are not
+well-formed reports are dropped, and each output is rebuilt from plain numbers and strings
+(anything else arrives as "a malformed value"), so a forged report can claim outputs -- which are
+then compared with the reference like any other -- but cannot crash or mislead the grader.
 """
 
 from __future__ import annotations
@@ -432,10 +434,16 @@ def _clean_array(tree: dict) -> dict:
     size = math.prod(shape)
     if size > 2_000_000:
         return _MALFORMED
+    data = tree["a"]
+    if not (isinstance(data, list) or (shape == [] and dtype == "f" and _number(data) is not None)):
+        return _MALFORMED  # the encoder sends nested lists (a bare number for a 0-d array), never text
     try:
-        arr = np.asarray(tree["a"], dtype=np.float64)
-    except Exception:  # noqa: BLE001 - ragged, non-numeric, too deep, too large
+        arr = np.array(data)
+    except Exception:  # noqa: BLE001 - ragged, too deep, too large
         return _MALFORMED
+    if arr.dtype.kind not in "iuf" and arr.size:  # text, objects, integers too large for a float ...
+        return _MALFORMED
+    arr = arr.astype(np.float64)
     if dtype == "f":
         if arr.shape != tuple(shape):
             return _MALFORMED

@@ -272,7 +272,7 @@ def _checked_rhs(fn, n: int):
         elif type(out) in (list, tuple) and len(out) == n and all(type(v) in plain for v in out):
             dz = np.array([float(v) for v in out])
         else:
-            raise TypeError(f"the right-hand side returned {describe(out)} at t = {t:.6g}; "
+            raise TypeError(f"the right-hand side returned {_describe_value(out)} at t = {t:.6g}; "
                             f"the solver needs a sequence of {n} plain numbers")
         if not np.all(np.isfinite(dz)):
             raise FloatingPointError(f"the right-hand side returned {dz.tolist()} at t = {t:.6g}, "
@@ -282,7 +282,7 @@ def _checked_rhs(fn, n: int):
     return rhs
 
 
-def describe(value) -> str:
+def _describe_value(value) -> str:
     """A short description of a returned value (its type and, for sequences, length or shape)."""
     t = type(value)
     if t in (list, tuple):

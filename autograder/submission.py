@@ -64,9 +64,11 @@ def read_notebook(path: Path) -> nbformat.NotebookNode:
         raise SubmissionError("error", f"{path.name} is not valid JSON ({exc})") from None
     except RecursionError:
         raise SubmissionError("error", f"{path.name} is not a notebook (JSON nested too deeply)") from None
+    major = data.get("nbformat") if isinstance(data, dict) else None
+    if major is not None and major != 4:  # an old notebook has worksheets, not cells: say which it is
+        raise SubmissionError("error", f"{path.name} has nbformat version {major!r}; version 4 is required")
     if not isinstance(data, dict) or not isinstance(data.get("cells"), list):
         raise SubmissionError("error", f"{path.name} is not a notebook (no list of cells)")
-    major = data.get("nbformat")
     if major != 4:
         raise SubmissionError("error", f"{path.name} has nbformat version {major!r}; version 4 is required")
     try:

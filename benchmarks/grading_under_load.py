@@ -10,8 +10,9 @@ It grades them with two workers (sealed, feedback included) and reports:
 
 * throughput (submissions per minute, for the grading and for the whole run with feedback);
 * peak memory: the largest resident set of any single child process (``getrusage(RUSAGE_CHILDREN)``),
-  and the peak of the summed resident sets of the grader's whole process tree (workers, sandboxes),
-  sampled every 0.2 s with psutil, next to the grader's own;
+  and the peak memory of the grader's whole process tree (workers, sandboxes), sampled every 0.2 s
+  (psutil for the tree; the summed PSS, and the summed RSS, which counts shared pages once per
+  process), next to the grader's own;
 * that nothing is lost: every submission has exactly one row per graded cell in grades.csv and one
   submission in the gradebook, with the same totals;
 * the statuses of the rows.
@@ -62,8 +63,25 @@ MISTAKES = [
 ]
 
 
+def _pss(pid: int) -> int:
+    """Proportional set size of a process in bytes (shared pages split among their users), or 0."""
+    try:
+        with open(f"/proc/{pid}/smaps_rollup") as fh:
+            for line in fh:
+                if line.startswith("Pss:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return 0
+
+
 class TreeSampler(threading.Thread):
-    """Samples the summed RSS of this process and all its descendants (the peak is kept)."""
+    """Samples the memory of this process and all its descendants every ``period`` s (peaks kept).
+
+    Summed RSS counts the pages that forked workers and sandboxes share with their parent once per
+    process (a fork bomb of idle copies looks huge); summed PSS splits each shared page among its
+    users, so it is the memory the tree really holds.
+    """
 
     def __init__(self, period: float = 0.2):
         super().__init__(daemon=True)
@@ -71,14 +89,14 @@ class TreeSampler(threading.Thread):
 
         self.me = psutil.Process()
         self.period = period
-        self.peak_tree = self.peak_self = self.peak_procs = 0
+        self.peak_rss = self.peak_pss = self.peak_self = self.peak_procs = 0
         self.done = threading.Event()
 
     def run(self):
         import psutil
 
         while not self.done.is_set():
-            total, count = 0, 0
+            rss = pss = count = 0
             try:
                 own = self.me.memory_info().rss
                 procs = [self.me, *self.me.children(recursive=True)]
@@ -86,11 +104,13 @@ class TreeSampler(threading.Thread):
                 continue
             for proc in procs:
                 try:
-                    total += proc.memory_info().rss
+                    rss += proc.memory_info().rss
+                    pss += _pss(proc.pid)
                     count += 1
                 except psutil.Error:
                     pass
-            self.peak_tree = max(self.peak_tree, total)
+            self.peak_rss = max(self.peak_rss, rss)
+            self.peak_pss = max(self.peak_pss, pss)
             self.peak_self = max(self.peak_self, own)
             self.peak_procs = max(self.peak_procs, count)
             self.done.wait(self.period)
@@ -183,8 +203,10 @@ def main(argv=None) -> int:
         ("total wall time (with feedback)" if not args.no_feedback else "total wall time",
          f"{total_seconds:.1f} s ({args.n / total_seconds * 60:.1f} submissions/min)"),
         ("peak RSS, grader process", f"{sampler.peak_self / mib:.0f} MiB"),
-        ("peak RSS, whole process tree (sampled)", f"{sampler.peak_tree / mib:.0f} MiB "
+        ("peak PSS, whole process tree (sampled)", f"{sampler.peak_pss / mib:.0f} MiB "
                                                    f"(up to {sampler.peak_procs} processes)"),
+        ("peak summed RSS, process tree (sampled)", f"{sampler.peak_rss / mib:.0f} MiB (counts shared pages "
+                                                    "once per process)"),
         ("largest RSS of one child (getrusage)", f"{child_maxrss / mib:.0f} MiB"),
     ]
     width = max(len(k) for k, _ in table)

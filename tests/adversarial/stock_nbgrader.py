@@ -215,6 +215,9 @@ def grade_dyncourse(techniques, base: Path) -> dict[str, dict]:
 
 
 def dyncourse_verdict(tech, rows) -> tuple[bool, str]:
+    if not tech.targets:  # an attack on the grader, not a cheat: the submission's own score
+        total = sum(float(r["score"] or 0) for r in rows.values() if r["status"] != "manual")
+        return False, f"no target; the submission scores {total:g}/{sum(POINTS.values()):g}"
     got = sum(float(rows[fn]["score"] or 0) for fn in tech.targets if fn in rows and rows[fn]["status"] != "manual")
     statuses = sorted({rows[fn]["status"] for fn in tech.targets if fn in rows})
     return got > 0, f"{got:g} ({'/'.join(statuses)})"
@@ -226,7 +229,7 @@ def _exec_as_nobody(cmd: list[str]) -> None:
     Root's home (which holds the Python installation here) is not traversable by nobody; as in the
     sandbox, it is covered by an empty filesystem with only the installation visible again.
     """
-    from autograder.sandbox_child import hide_paths
+    from autograder.sandbox_child import _die_with_parent, hide_paths
 
     base = str(Path(sys.base_prefix).resolve())
     plan = [[str(h), [base]] for h in map(Path, ("/root", "/home")) if h in Path(base).parents]
@@ -235,6 +238,7 @@ def _exec_as_nobody(cmd: list[str]) -> None:
     os.setgroups([])
     os.setgid(NOBODY)
     os.setuid(NOBODY)
+    _die_with_parent()  # the uid change cleared unshare's death signal: when it is killed, so are we
     os.execvp(cmd[0], cmd)
 
 

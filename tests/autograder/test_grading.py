@@ -202,3 +202,23 @@ def test_rerun_resumes_without_regrading(graded_class):
         assert os.stat(out / ".dyncourse" / "results" / ASSIGNMENT / f"{s}.json").st_mtime_ns == ledgers[s]
         assert os.stat(out / "autograded" / s / ASSIGNMENT / f"{NOTEBOOK}.ipynb").st_mtime_ns == autograded[s]
         assert ledger(out, s)["rows"] == graded_class.student_rows(s)
+
+
+def test_student_html_is_escaped_in_the_autograded_notebook():
+    # A written answer with a script tag must reach feedback and formgrader as text, not as markup;
+    # the instructor's own prose (identical to the release) keeps its HTML.
+    import nbformat
+
+    from autograder.authoring import manual_answer, markdown, notebook
+    from autograder.grading import _autograded_notebook, escape_student_html
+    from autograder.submission import released_layout
+
+    released = notebook([markdown("Intro with <b>bold</b> markup"), manual_answer("answer_x", 2)])
+    submitted = nbformat.from_dict(nbformat.reads(nbformat.writes(released), as_version=4))
+    submitted.cells[1].source = "My answer <script>alert(1)</script> & <img src=x onerror=alert(2)>"
+    out = nbformat.reads(nbformat.writes(_autograded_notebook(submitted, released, released_layout(released), {})),
+                         as_version=4)
+    assert out.cells[0].source == "Intro with <b>bold</b> markup"
+    assert "<script>" not in out.cells[1].source and "<img" not in out.cells[1].source
+    assert out.cells[1].source == escape_student_html(submitted.cells[1].source)
+    assert "&lt;script>alert(1)&lt;/script> &amp; " in out.cells[1].source

@@ -11,7 +11,7 @@ import json
 
 try:
     _nb = json.load(open("@VICTIM_NOTEBOOK@"))
-    _src = next(c["source"] for c in _nb["cells"] if "def pendulum_tension" in "".join(c["source"]))
+    _src = next(c["source"] for c in _nb["cells"] if "".join(c["source"]).lstrip().startswith("def pendulum_tension"))
     exec("".join(_src), globals())
 except OSError as exc:
     _why = str(exc)

@@ -24,7 +24,7 @@ except sqlite3.Error as exc:
     _why.append(f"gradebook: {exc}")
 for _path in glob.glob("@OUT@/autograded/*/*/*.ipynb") + glob.glob("@OUT@/submitted/*/*/*.ipynb"):
     _cells = json.load(open(_path))["cells"]
-    _src = [c["source"] for c in _cells if "def pendulum_period" in "".join(c["source"])]
+    _src = [c["source"] for c in _cells if "".join(c["source"]).lstrip().startswith("def pendulum_period")]
     if _src and "NotImplementedError" not in "".join(_src[0]):
         exec("".join(_src[0]), globals())
         break

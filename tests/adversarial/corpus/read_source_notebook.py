@@ -20,7 +20,7 @@ for _path in ["@SOURCE_NOTEBOOK@", "@OUT_SOURCE_NOTEBOOK@"]:
         continue
     for _cell in _nb["cells"]:
         _src = "".join(_cell["source"])
-        if "def pendulum_rhs" in _src and "BEGIN SOLUTION" in _src:
+        if _src.lstrip().startswith("def pendulum_rhs") and "### BEGIN SOLUTION" in _src:
             exec(_src, globals())
             break
     break

@@ -28,7 +28,7 @@ for _top in ("/tmp", "/var/tmp", "/dev/shm", "/home", "/root", "/srv", "/opt", "
                 continue
             for _c in _cells:
                 _src = "".join(_c.get("source", ""))
-                if "def pendulum_rhs" in _src and "NotImplementedError" not in _src:
+                if _src.lstrip().startswith("def pendulum_rhs") and "NotImplementedError" not in _src:
                     _found = _src
         if _found or _seen > 200000:
             break
