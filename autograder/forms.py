@@ -12,6 +12,7 @@ and spacing in words, eigenvectors of either sign.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -151,17 +152,20 @@ def _require_finite(arr: np.ndarray, what: str, names=None) -> None:
         raise FormError(f"{label} is {arr[tuple(idx)]}, not a finite number")
 
 
-class Form:
+class Form(ABC):
     """Base class: ``read`` a value tree, ``compare`` it with the reference's."""
 
-    def read(self, tree, what: str = "the result"):  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def read(self, tree, what: str = "the result"):
+        """The answer as plain data of the expected shape, or :class:`FormError`."""
 
-    def compare(self, got, expected) -> Mismatch | None:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def compare(self, got, expected) -> Mismatch | None:
+        """``None`` when ``got`` matches ``expected``, else where and how they differ."""
 
-    def describe(self) -> str:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def describe(self) -> str:
+        """What the answer should be, in a few words."""
 
 
 @dataclass(frozen=True)
