@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import math
 import re
-import time
 
 import nbformat
 import numpy as np
 import pytest
-from nbclient import NotebookClient
+from notebook_probe import execute_with_probe
 from scipy.optimize import brentq
 
 from autograder import registry
@@ -36,15 +34,7 @@ print(_json.dumps({k: np.asarray(v, dtype=float).tolist() if not isinstance(v, d
 
 @pytest.fixture(scope="module")
 def run():
-    nb = nbformat.read(NB, as_version=4)
-    nb.cells.append(nbformat.v4.new_code_cell(PROBE))
-    client = NotebookClient(nb, kernel_name="python3", timeout=120,
-                            resources={"metadata": {"path": str(NB.parent)}})
-    start = time.perf_counter()
-    client.execute()  # raises CellExecutionError on the first failing cell
-    elapsed = time.perf_counter() - start
-    text = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
-    return elapsed, nb, json.loads(text.strip().splitlines()[-1])
+    return execute_with_probe(NB, PROBE)
 
 
 @pytest.mark.slow
