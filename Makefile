@@ -3,26 +3,40 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# The student's side: the runtime alone, installed as a student's machine or a hub image installs it
+# (not editable, so nothing in it points back into this checkout).
+STUDENT_VENV := .venv-student
+STUDENT_STAMP := $(STUDENT_VENV)/.installed
+RUNTIME_FILES := $(shell find runtime -type f \( -name '*.py' -o -name '*.toml' -o -name '*.js' -o -name '*.css' \) -not -path '*/build/*' 2>/dev/null)
 export PATH := $(abspath $(BIN)):$(PATH)
 
 .PHONY: demo test lab lint bench clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml runtime/pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -e ./runtime -e '.[test]'
 	touch $(STAMP)
+
+$(STUDENT_STAMP): $(RUNTIME_FILES)
+	test -x $(STUDENT_VENV)/bin/python || $(PYTHON) -m venv $(STUDENT_VENV)
+	$(STUDENT_VENV)/bin/python -m pip install -q --upgrade pip
+	rm -rf runtime/build
+	$(STUDENT_VENV)/bin/python -m pip install -q --force-reinstall --no-deps ./runtime
+	$(STUDENT_VENV)/bin/python -m pip install -q './runtime[lab]'
+	rm -rf runtime/build runtime/*.egg-info
+	touch $(STUDENT_STAMP)
 
 demo: $(STAMP)
 	$(BIN)/dyncourse demo
 
-test: $(STAMP)
+test: $(STAMP) $(STUDENT_STAMP)
 	bash scripts/ensure-chromium.sh
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest
 
-lab: $(STAMP)
-	$(BIN)/dyncourse lab
+lab: $(STAMP) $(STUDENT_STAMP)
+	$(BIN)/dyncourse lab --student-env $(STUDENT_VENV)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
@@ -31,4 +45,4 @@ bench: $(STAMP)
 	for b in benchmarks/*.py; do $(BIN)/python $$b || exit 1; done
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache
+	rm -rf $(VENV) $(STUDENT_VENV) build *.egg-info runtime/build runtime/*.egg-info .pytest_cache

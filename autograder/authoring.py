@@ -85,7 +85,7 @@ def check_cell(function: str, points: float):
     """The locked, graded cell that checks ``function`` (formative in the kernel, sealed when graded)."""
     src = (
         f"# Checks {function} ({points:g} points): the same checks the autograder runs.\n"
-        "from autograder.notebook import check\n"
+        "from dyncourse import check\n"
         f'check("{function}", {function})'
     )
     cell = new_code_cell(src)

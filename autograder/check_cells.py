@@ -42,7 +42,7 @@ def without_points_comment(source: str) -> str:
 def check_cell_problem(cell) -> str | None:
     """Why the check cell ``cell`` cannot be released as it is, or ``None`` when it can.
 
-    A check cell holds ``from autograder.notebook import check`` and ``check("f", f)``, and besides
+    A check cell holds ``from dyncourse import check`` and ``check("f", f)``, and besides
     them only comments (its generated points comment among them) and nbgrader's hidden-test region;
     its points are positive.
     """
@@ -53,7 +53,7 @@ def check_cell_problem(cell) -> str | None:
     points = meta.get("points")
     if isinstance(points, bool) or not isinstance(points, (int, float)) or not points > 0:
         return f"{where} has points {points!r}; set a positive number in its nbgrader metadata"
-    allowed = {"from autograder.notebook import check", f'check("{function}", {function})',
+    allowed = {"from dyncourse import check", f'check("{function}", {function})',
                f"check('{function}', {function})"}
     body = _HIDDEN.sub("", cell.source)
     # comments run nowhere and cost nothing; any other statement would be silently ignored by the grader

@@ -44,104 +44,35 @@ from __future__ import annotations
 import inspect
 import zlib
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from importlib import import_module
 
 import numpy as np
 
-from .forms import Form, Trajectory
+from dyncourse.exercise import DEFAULT_RUBRIC, Case, ExerciseSpec
 
-__all__ = ["Case", "Exercise", "all_exercises", "by_assignment", "get"]
-
-DEFAULT_RUBRIC = {"sampled": 0.6, "edge": 0.1, "trajectory": 0.3, "attributes": 0.3}
+__all__ = ["DEFAULT_RUBRIC", "Case", "Exercise", "all_exercises", "by_assignment", "get"]
 
 
-@dataclass(frozen=True)
-class Case:
-    """One input to a graded function.
+@dataclass(frozen=True, kw_only=True)
+class Exercise(ExerciseSpec):
+    """A graded function and everything needed to judge it: its spec plus the answer.
 
     Attributes
     ----------
-    args : tuple
-        Positional arguments (floats, arrays, dicts of floats, lists, strings).
-    group : str
-        Rubric group: ``"sampled"``, ``"edge"``, ``"trajectory"`` or ``"attributes"``.
-    label : str
-        Shown in feedback for edge cases, e.g. ``"released from rest"``.
-    kind : str
-        ``"call"`` (call the function), ``"trajectory"`` (simulate it as a right-hand side;
-        ``args = (t_span, z0, p, t_eval)``) or ``"attributes"`` (read attributes named in ``args``).
-    options : dict
-        Solver options for trajectory cases.
-    """
-
-    args: tuple
-    group: str = "sampled"
-    label: str = ""
-    kind: str = "call"
-    options: dict = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Exercise:
-    """A graded function and everything needed to judge it.
-
-    Attributes
-    ----------
-    function : str
-        The function the student writes (unique across the course; it is also the exercise id).
-    assignment : str
-        Assignment id, e.g. ``"00-simulation"``.
-    signature : str
-        The ``def`` line's signature, e.g. ``"pendulum_rhs(t, z, p)"``.
     reference : str
-        ``"module:function"`` of the reference implementation in ``course``.
+        ``"module:function"`` of the reference implementation in ``course`` (the instructor side).
     cases : callable
         ``cases(rng) -> list[Case]``; must be deterministic given ``rng``.
-    form : Form
-        How the answer is read and compared (tolerances live here).
-    points : float
-        Maximum score.
-    description : str
-        One line: what the function computes.
-    trajectory_form : Form or None
-        Comparison for trajectory cases (right-hand sides).
-    rubric : dict
-        Weights of the case groups (see the module docstring).
+
+    The rest (``function``, ``assignment``, ``signature``, ``form``, ``points``, ``description``,
+    ``trajectory_form``, ``rubric``) is the :class:`~dyncourse.exercise.ExerciseSpec` a student may
+    see.
     """
 
-    function: str
-    assignment: str
-    signature: str
     reference: str
     cases: Callable[[np.random.Generator], list[Case]]
-    form: Form
-    points: float
-    description: str
-    trajectory_form: Form | None = None
-    rubric: dict = field(default_factory=lambda: dict(DEFAULT_RUBRIC))
-
-    @property
-    def id(self) -> str:
-        """The exercise id (the function's name)."""
-        return self.function
-
-    @property
-    def grade_id(self) -> str:
-        """nbgrader ``grade_id`` of the exercise's test cell."""
-        return f"test_{self.function}"
-
-    @property
-    def solution_id(self) -> str:
-        """nbgrader ``grade_id`` of the exercise's solution cell."""
-        return f"solution_{self.function}"
-
-    @cached_property
-    def arg_names(self) -> tuple[str, ...]:
-        """Argument names, from the signature."""
-        inside = self.signature[self.signature.index("(") + 1 : self.signature.rindex(")")]
-        return tuple(a.strip().split("=")[0].strip() for a in inside.split(",") if a.strip())
 
     @cached_property
     def reference_function(self) -> Callable:
@@ -158,27 +89,6 @@ class Exercise:
             raise ValueError(f"exercise {self.id!r} draws no sampled cases; a function that takes arguments "
                              "must be judged on some (see the rubric in autograder.registry)")
         return cases
-
-    def form_for(self, case: Case) -> Form:
-        """The form that reads the output of ``case``."""
-        if case.kind == "trajectory":
-            return self.trajectory_form or Trajectory()
-        if case.kind == "attributes":
-            from .forms import Bool, Real, Tuple
-
-            return Tuple((Bool(), Real(atol=0.0, rtol=0.0)), names=tuple(case.args))
-        return self.form
-
-    def describe_args(self, case: Case) -> str:
-        """``t = 0, z = [0.1, 0.2], p = {...}`` for feedback."""
-        if case.kind == "trajectory":
-            t_span, z0, p, _ = case.args
-            return f"a simulation from z0 = {_short(z0)} over t in {_short(t_span)} with p = {_short(p)}"
-        if case.kind == "attributes":
-            return "its attributes " + ", ".join(case.args)
-        names = self.arg_names
-        parts = [f"{names[i] if i < len(names) else f'arg{i}'} = {_short(a)}" for i, a in enumerate(case.args)]
-        return ", ".join(parts)
 
     def summary(self) -> dict:
         """A JSON-able description (for ``dyncourse exercises --json``)."""
@@ -198,20 +108,6 @@ class Exercise:
             "groups": sorted({c.group for c in self.make_cases(0)}),
             "misconceptions": [m.name for m in catalogue().get(self.function, [])],
         }
-
-
-def _short(value) -> str:
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{k}: {_short(v)}" for k, v in value.items()) + "}"
-    if isinstance(value, np.ndarray | list | tuple):
-        arr = np.asarray(value)
-        arr = arr.astype(complex) if np.iscomplexobj(arr) else arr.astype(float)
-        return np.array2string(arr, precision=4, separator=", ", threshold=12)
-    if isinstance(value, complex | np.complexfloating):
-        return f"{value.real:.6g}{value.imag:+.6g}j"
-    if isinstance(value, float | int | np.floating):
-        return f"{float(value):.6g}"
-    return repr(value)
 
 
 _EXERCISE_MODULES = (

@@ -23,21 +23,25 @@ def _kernel_language_info() -> dict:
     return dict(IPythonKernel.language_info)
 
 
-def finish_release(folder: Path) -> list[Path]:
-    """Make the released notebooks in ``folder`` open clean and validate quickly.
+def finish_release(folder: Path, assignment: str | None = None) -> list[Path]:
+    """Make the released notebooks in ``folder`` open clean and validate quickly, and write their check data.
 
     * ``metadata.language_info`` becomes the one the course's kernel reports, so JupyterLab has
       nothing to write back when the kernel connects and the notebook opens without the unsaved marker;
     * demonstration cells (tagged ``dyncourse:skip``: widgets, animations, long runs) also get
       nbclient's ``skip-execution`` tag, so nbgrader's Validate, which executes the whole notebook,
-      skips them as the sealed grader does.  In JupyterLab they still run as usual.
+      skips them as the sealed grader does.  In JupyterLab they still run as usual;
+    * the public check data the notebooks' ``check()`` judges from is written beside them
+      (:func:`autograder.public_checks.write_check_data`), with the check cells' released points.
 
-    Neither touches what nbgrader checksums (sources, cell types, grade metadata).
+    None of this touches what nbgrader checksums (sources, cell types, grade metadata).
 
     Parameters
     ----------
     folder : Path
         A release folder, ``release/<assignment>/``.
+    assignment : str, optional
+        The assignment id (default: the folder's name).
 
     Returns
     -------
@@ -55,6 +59,9 @@ def finish_release(folder: Path) -> list[Path]:
                 cell.metadata["tags"] = [*tags, NBCLIENT_SKIP_TAG]
         nbformat.write(nb, path)
         written.append(path)
+    from .public_checks import write_check_data
+
+    write_check_data(folder, assignment or Path(folder).name)
     return written
 
 

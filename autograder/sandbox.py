@@ -31,9 +31,9 @@ The grader never imports, calls or trusts student code.  :func:`run_sealed` star
 * a death signal at every link (grader worker -> ``unshare`` -> the sandbox), so nothing of the
   sandbox survives a grader killed mid-run; and when a run ends, the sandbox's PID namespace is
   killed as a whole, so no background process or forked child is left behind;
-* only the *tools* of the ``course`` package (``simulate``, ``model``, ``validation``, ``plotting``)
-  importable, from a staged copy: the chapter modules, ``autograder`` and ``widgets`` do not exist
-  for graded code.
+* only the student runtime (the ``dyncourse`` package: ``simulate``, ``Event``, the widgets, the
+  formative check) importable, from a staged copy: the reference answers (``course``) and the grader
+  (``autograder``) do not exist for graded code.
 
 Cells run statement by statement: a top-level statement or an exercise that hangs or kills the
 interpreter is skipped and the rest is run again, so a crash costs only the exercise it hit (a
@@ -69,6 +69,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import course
+import dyncourse
 
 __all__ = ["SANDBOX_UIDS", "Limits", "SandboxOutcome", "SandboxUnavailable", "isolation_level", "run_sealed",
            "unsealed_warning"]
@@ -76,12 +77,14 @@ __all__ = ["SANDBOX_UIDS", "Limits", "SandboxOutcome", "SandboxUnavailable", "is
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 _CHILD = Path(__file__).with_name("sandbox_child.py")
 _COURSE_DIR = Path(course.__file__).resolve().parent
+_RUNTIME_DIR = Path(dyncourse.__file__).resolve().parent
 _NOGROUP = 65534
 SANDBOX_UIDS = range(1_900_000_000, 2_000_000_000)
 """User ids the sealed sandboxes run as, one drawn at random per run (no account has them)."""
 
-# Packages whose code holds reference answers or the grader itself, hidden wherever they are installed.
-_HIDDEN_PACKAGES = ("course", "autograder", "widgets")
+# Packages hidden wherever they are installed: the reference answers and the grader (the instructor side),
+# and the student runtime's own installed copy (graded code gets a staged copy of it instead).
+_HIDDEN_PACKAGES = ("course", "autograder", "dyncourse")
 # What one report line may cost the grader to parse.  The largest report of the course's reference answers
 # is 86 KB with 4,114 values, 65 objects and 187 lists, nested 6 deep; these bounds are ~100 times that,
 # and keep the parser's peak under about 100 MB (an object costs it ~200 bytes, a value ~32).
@@ -224,15 +227,15 @@ def _require_isolation(limits: Limits) -> str | None:
 
 
 def _stage(workdir: Path) -> Path:
-    """Copy the child program and the allowed ``course`` tool modules into the sandbox."""
+    """Copy the child program and the student runtime (the ``dyncourse`` package) into the sandbox.
+
+    Graded code sees what a student's own machine has: the runtime's tools and widgets, and the
+    third-party packages of the environment.  The instructor side (``course``, ``autograder``) is not
+    staged, and is hidden wherever it is installed.
+    """
     shutil.copy(_CHILD, workdir / "child.py")
-    lib = workdir / "lib" / "course"
-    lib.mkdir(parents=True)
-    shutil.copy(_COURSE_DIR / "__init__.py", lib / "__init__.py")
-    for name in course.TOOL_MODULES:
-        src = _COURSE_DIR / f"{name}.py"
-        if src.exists():
-            shutil.copy(src, lib / f"{name}.py")
+    shutil.copytree(_RUNTIME_DIR, workdir / "lib" / "dyncourse",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
     (workdir / "home").mkdir()  # mount point of the private writable tmpfs
     return workdir / "lib"
 

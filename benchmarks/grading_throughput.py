@@ -46,7 +46,7 @@ N_STUDENTS = 40
 GOAL = 1.5
 BIN = Path(sys.executable).parent
 
-SETUP = "import math\nimport numpy as np\nimport matplotlib.pyplot as plt\nfrom course import Event, simulate"
+SETUP = "import math\nimport numpy as np\nimport matplotlib.pyplot as plt\nfrom dyncourse import Event, simulate"
 
 SOLUTIONS = {
     "pendulum_rhs": """
@@ -239,7 +239,7 @@ def formative_check_in_kernel() -> tuple[float, float, float]:
     try:
         t_start = time.perf_counter() - t0
         kc.execute_interactive(SETUP + "\n" + _body("pendulum_rhs"), **quiet)
-        cell = 'from autograder.notebook import check\nresult = check("pendulum_rhs", pendulum_rhs)'
+        cell = 'from dyncourse import check\nresult = check("pendulum_rhs", pendulum_rhs)'
         times = []
         for _ in range(2):
             t0 = time.perf_counter()

@@ -1,4 +1,4 @@
-"""How much ``course.simulate`` costs over a bare ``solve_ivp``, and what the heavy top costs to integrate.
+"""How much ``dyncourse.simulate`` costs over a bare ``solve_ivp``, and what the heavy top costs to integrate.
 
 Run as a script (``make bench``).  Prints two tables:
 
@@ -22,7 +22,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from course.heavy_top import GYROSCOPE_Z0, HEAVY_TOP, top_invariants, top_rhs  # noqa: E402
-from course.simulate import simulate  # noqa: E402
+from dyncourse.simulate import simulate  # noqa: E402
 
 T_SPAN = (0.0, 30.0)
 TARGET = 1e-8

@@ -62,8 +62,8 @@ def bench_pole_zero(n: int) -> dict:
     import ipywidgets as W
     import numpy as np
 
-    from widgets import pole_zero_plotter
-    from widgets.pole_zero_model import PoleZeroModel, s_plane_guides
+    from dyncourse.widgets import pole_zero_plotter
+    from dyncourse.widgets.pole_zero_model import PoleZeroModel, s_plane_guides
 
     w = pole_zero_plotter()
     pair = next(i for i, e in enumerate(w.model.poles) if e.pair)
@@ -114,8 +114,8 @@ def bench_damping(n: int) -> dict:
     import ipywidgets as W
     import numpy as np
 
-    from widgets import damping_explorer
-    from widgets.damping_model import damping_response
+    from dyncourse.widgets import damping_explorer
+    from dyncourse.widgets.damping_model import damping_response
 
     w = damping_explorer()
     values = 0.1 + 3.0 * (0.5 - 0.5 * np.cos(np.linspace(0, 4 * np.pi, n)))
@@ -164,7 +164,7 @@ def bench_top_fps(seconds: float = 3.0) -> float | None:
     from playwright.sync_api import sync_playwright
 
     with browser.LabServer() as lab, sync_playwright() as pw:
-        browser.write_notebook(lab.root / "top.ipynb", ["from widgets import top_animator",
+        browser.write_notebook(lab.root / "top.ipynb", ["from dyncourse.widgets import top_animator",
                                                         "w = top_animator()\nw"])
         chromium = browser.launch_chromium(pw)
         try:
@@ -184,19 +184,19 @@ def bench_top_fps(seconds: float = 3.0) -> float | None:
 # Cells of the slider-to-pixels notebook: (name, source).  The baseline is the interact + replot of
 # bench_damping, drawn the way a notebook draws it without widgets (inline PNG under the sliders).
 _PIXEL_CELLS = [
-    ("pendulum_explorer", "from widgets import pendulum_explorer\npendulum_explorer()"),
-    ("frame_explorer", "from widgets import frame_explorer\nframe_explorer()"),
-    ("euler_angle_explorer", "from widgets import euler_angle_explorer\neuler_angle_explorer()"),
-    ("projectile_explorer", "from widgets import projectile_explorer\nprojectile_explorer()"),
-    ("rotating_frame_explorer", "from widgets import rotating_frame_explorer\nrotating_frame_explorer()"),
-    ("top_animator", "from widgets import top_animator\ntop_animator()"),
-    ("damping_explorer", "from widgets import damping_explorer\ndamping_explorer()"),
-    ("double_pendulum_animator", "from widgets import double_pendulum_animator\ndouble_pendulum_animator()"),
+    ("pendulum_explorer", "from dyncourse.widgets import pendulum_explorer\npendulum_explorer()"),
+    ("frame_explorer", "from dyncourse.widgets import frame_explorer\nframe_explorer()"),
+    ("euler_angle_explorer", "from dyncourse.widgets import euler_angle_explorer\neuler_angle_explorer()"),
+    ("projectile_explorer", "from dyncourse.widgets import projectile_explorer\nprojectile_explorer()"),
+    ("rotating_frame_explorer", "from dyncourse.widgets import rotating_frame_explorer\nrotating_frame_explorer()"),
+    ("top_animator", "from dyncourse.widgets import top_animator\ntop_animator()"),
+    ("damping_explorer", "from dyncourse.widgets import damping_explorer\ndamping_explorer()"),
+    ("double_pendulum_animator", "from dyncourse.widgets import double_pendulum_animator\ndouble_pendulum_animator()"),
     ("baseline: interact + inline replot (damping)", """\
 %matplotlib inline
 import ipywidgets as W
 import matplotlib.pyplot as plt
-from widgets.damping_model import damping_response
+from dyncourse.widgets.damping_model import damping_response
 
 def replot(c=0.4):
     r = damping_response(1.0, c, 4.0, 0.1, 0.0, 1.0, 1.5)

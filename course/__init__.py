@@ -1,18 +1,9 @@
-"""dyncourse's physics library: the models of each chapter and the reference simulator.
+"""dyncourse's answer key: the verified reference implementation of every graded function.
 
-The package is split on purpose.  *Tools* a chapter teaches -- :func:`simulate`, :class:`Event`,
-:class:`Model`, the input checks and the plotting helpers -- live in ``simulate``, ``model``,
-``validation`` and ``plotting`` and are importable everywhere, including by graded student code.
-The chapter modules (``pendulum``, ``double_pendulum``, ``coordinates``, ``bowl``, ``rotations``, ``euler_rates``,
-``projectile``, ``momentum``, ``rotating_frames``, ``hoop``, ``rigid_body``, ``heavy_top``, ``laplace``,
-``vibration``) hold the reference answers to the exercises; the sealed grader hides them from graded
-code, so this file must never import them.
+One module per model (``pendulum``, ``double_pendulum``, ``coordinates``, ``bowl``, ``rotations``,
+``euler_rates``, ``projectile``, ``momentum``, ``rotating_frames``, ``hoop``, ``rigid_body``,
+``heavy_top``, ``laplace``, ``vibration``), each with its parameters and an ASCII sketch.  It belongs
+to the instructor side (the ``dyncourse-instructor`` distribution) and never reaches a student's
+machine: the tools the notebooks use (``simulate``, ``Event``, ``Model``, plotting) are the student
+runtime's (:mod:`dyncourse`), and the sealed grader hides this package from graded code.
 """
-
-from .model import Model, Parameter, State
-from .simulate import Event, SimulationResult, simulate
-
-TOOL_MODULES = ("simulate", "model", "validation", "plotting")
-"""Submodules that graded student code may import (the rest are reference answers)."""
-
-__all__ = ["TOOL_MODULES", "Event", "Model", "Parameter", "SimulationResult", "State", "simulate"]

@@ -27,8 +27,8 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .validation import as_state, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.validation import as_state, require_params
 
 __all__ = ["BOWL", "bowl_angular_momentum", "bowl_energy", "bowl_normal_force", "bowl_position", "bowl_rhs"]
 

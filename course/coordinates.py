@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from .validation import require_finite, require_nonnegative
+from dyncourse.validation import require_finite, require_nonnegative
 
 __all__ = [
     "cylindrical_acceleration",

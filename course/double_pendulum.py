@@ -26,8 +26,8 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .validation import as_state, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.validation import as_state, require_params
 
 __all__ = [
     "DOUBLE_PENDULUM",

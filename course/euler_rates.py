@@ -35,9 +35,9 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
+from dyncourse.model import Model, Parameter, State
 from .rotations import R313
-from .validation import as_state, as_vector, require_params
+from dyncourse.validation import as_state, as_vector, require_params
 
 __all__ = [
     "ATTITUDE313",

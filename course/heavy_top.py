@@ -68,8 +68,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .euler_rates import GIMBAL_LOCK_TOL
-from .model import Model, Parameter, State
-from .validation import as_state, require_finite, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.validation import as_state, require_finite, require_params
 
 __all__ = [
     "GYROSCOPE_Z0",

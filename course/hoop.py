@@ -37,8 +37,8 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .validation import as_state, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.validation import as_state, require_params
 
 __all__ = ["HOOP", "hoop_energy", "hoop_equilibria", "hoop_jacobi", "hoop_jacobian", "hoop_power", "hoop_rhs"]
 

@@ -16,7 +16,7 @@ import control
 import numpy as np
 from scipy.linalg import expm
 
-from .validation import require_finite, require_nonnegative, require_positive
+from dyncourse.validation import require_finite, require_nonnegative, require_positive
 
 __all__ = [
     "AXIS_TOL",

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import trapezoid
 
-from .validation import as_vector, require_finite, require_positive
+from dyncourse.validation import as_vector, require_finite, require_positive
 
 __all__ = ["angular_momentum_z", "collision_velocities", "impulse", "perfectly_inelastic"]
 

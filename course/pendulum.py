@@ -17,9 +17,9 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .simulate import Event, simulate
-from .validation import as_state, require_finite, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.simulate import Event, simulate
+from dyncourse.validation import as_state, require_finite, require_params
 
 __all__ = [
     "PENDULUM",

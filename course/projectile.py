@@ -19,9 +19,9 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .simulate import simulate
-from .validation import as_state, require_finite, require_nonnegative, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.simulate import simulate
+from dyncourse.validation import as_state, require_finite, require_nonnegative, require_params
 
 __all__ = [
     "LAUNCH",

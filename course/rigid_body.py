@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .validation import as_state, require_params
+from dyncourse.model import Model, Parameter, State
+from dyncourse.validation import as_state, require_params
 
 __all__ = [
     "RIGID_BODY",

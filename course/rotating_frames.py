@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import as_vector, require_finite, require_positive
+from dyncourse.validation import as_vector, require_finite, require_positive
 
 __all__ = [
     "absolute_acceleration",

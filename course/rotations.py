@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .validation import require_finite
+from dyncourse.validation import require_finite
 
 __all__ = ["R313", "R321", "rot1", "rot2", "rot3"]
 

@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 
-from .model import Model, Parameter, State
-from .validation import as_state, require_finite, require_nonnegative, require_params, require_positive
+from dyncourse.model import Model, Parameter, State
+from dyncourse.validation import as_state, require_finite, require_nonnegative, require_params, require_positive
 
 __all__ = [
     "CRITICAL_RTOL",

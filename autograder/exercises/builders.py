@@ -6,9 +6,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from course.model import Model
+from dyncourse.model import Model
 
-from ..forms import Form, Trajectory, Vector
+from dyncourse.forms import Form, Trajectory, Vector
 from ..registry import Case, Exercise
 
 __all__ = ["function_exercise", "rhs_exercise"]

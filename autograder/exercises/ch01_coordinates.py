@@ -6,7 +6,7 @@ import math
 
 from course.bowl import BOWL
 
-from ..forms import Real, Vector
+from dyncourse.forms import Real, Vector
 from .builders import function_exercise, rhs_exercise
 
 A = "01-coordinates"

@@ -16,7 +16,7 @@ from course.heavy_top import (
 )
 from course.rigid_body import RIGID_BODY
 
-from ..forms import Axes, Tuple, Vector
+from dyncourse.forms import Axes, Tuple, Vector
 from .builders import function_exercise, rhs_exercise
 
 A = "05-euler-equations"

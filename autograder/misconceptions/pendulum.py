@@ -119,7 +119,7 @@ def period_g_over_l(theta0, p):
     "ask for upward crossings (direction = +1) stops the run at t = 0",
 )
 def period_event_at_release(theta0, p):
-    from course.simulate import Event, simulate
+    from dyncourse.simulate import Event, simulate
 
     def at_rest(t, z, q):
         return z[1]

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 from ..misconception import misconception
 

@@ -43,7 +43,7 @@ LIMITS = {"boot_seconds": 30, "cell_seconds": 3, "call_seconds": 5, "total_secon
           "file_bytes": 16 * 1024**2}
 WORKERS = 2
 
-SETUP = "import math\nimport numpy as np\nfrom course import Event, simulate"
+SETUP = "import math\nimport numpy as np\nfrom dyncourse import Event, simulate"
 
 INSTRUCTOR = {
     "pendulum_rhs": """

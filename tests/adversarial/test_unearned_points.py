@@ -32,8 +32,8 @@ import pytest
 
 from autograder import registry
 from autograder.checks import judge, run_locally
-from autograder.forms import Real, Text
-from autograder.notebook import PUBLIC_SEED
+from dyncourse.forms import Real, Text
+from autograder.public_checks import PUBLIC_SEED
 from autograder.registry import Case, Exercise
 from autograder.validate import _misconception_findings
 

@@ -16,7 +16,7 @@ from autograder import registry
 from autograder.checks import judge, run_locally
 from autograder.nbgrader_course import COURSE_ROOT
 from autograder.validate import validate
-from course import Event, simulate
+from dyncourse import Event, simulate
 
 A = "00-simulation"
 NB = COURSE_ROOT / "source" / A / f"{A}.ipynb"
@@ -87,7 +87,7 @@ def test_no_reference_module_is_imported_outside_demonstration_cells():
                 assert skipped and mod == "widgets", f"cell {cell.id} imports {mod}"
     setup = _code_cells(nb)[0]
     assert setup.metadata["nbgrader"]["grade_id"] == "setup" and setup.metadata["nbgrader"]["locked"]
-    assert "from course import Event, simulate" in setup.source
+    assert "from dyncourse import Event, simulate" in setup.source
 
 
 def test_points_in_the_introduction_match_the_registry_and_the_graded_cells():

@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 from autograder import registry
 from autograder.checks import judge, run_locally
 from autograder.nbgrader_course import COURSE_ROOT
-from course import simulate
+from dyncourse import simulate
 
 A = "02-rotations"
 FOLDER = COURSE_ROOT / "source" / A

@@ -16,7 +16,7 @@ from autograder import registry
 from autograder.checks import judge, run_locally
 from autograder.nbgrader_course import COURSE_ROOT
 from autograder.validate import validate
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 A = "03-momentum"
 NB = COURSE_ROOT / "source" / A / f"{A}.ipynb"

@@ -20,10 +20,11 @@ import sympy as sp
 
 from autograder import registry
 from autograder.authoring import SKIP_TAG
-from autograder.checks import _case_json, judge, run_locally
-from autograder.notebook import PUBLIC_SEED
-from autograder.sandbox_child import decode_arg
-from course import simulate
+from autograder.checks import judge, run_locally
+from dyncourse.exercise import case_json as _case_json
+from autograder.public_checks import PUBLIC_SEED
+from dyncourse.values import decode_arg
+from dyncourse import simulate
 
 A = "06-laplace-poles"
 FOLDER = Path(__file__).resolve().parents[2] / "assignments" / "source" / A
@@ -117,7 +118,7 @@ def test_notebook_structure():
     setup = code_cells[0]
     assert setup.metadata["nbgrader"]["grade_id"] == "setup" and setup.metadata["nbgrader"]["locked"]
     for name in ("import math", "import numpy as np", "import matplotlib.pyplot as plt", "import control",
-                 "from course import Event, simulate"):
+                 "from dyncourse import Event, simulate"):
         assert name in setup.source
     # No cell reaches for the reference answers; widget and sympy cells are demonstrations.
     for c in code_cells:

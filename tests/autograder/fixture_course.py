@@ -30,7 +30,7 @@ NOTEBOOK = "pendulum"
 SOLUTION_MARKER = "instructor-solution-line-7f3a"
 HIDDEN_MARKER = "hidden-test-line-91bc"
 
-SETUP = "import math\nimport numpy as np\nfrom course import Event, simulate"
+SETUP = "import math\nimport numpy as np\nfrom dyncourse import Event, simulate"
 
 INSTRUCTOR = {
     "pendulum_rhs": f"""
@@ -208,7 +208,7 @@ def write_source_course(root: Path, solutions: dict[str, str] | None = None, *, 
                              f"assert pendulum_period(0.01, {{'g': 9.81, 'l': 1.0}}) > 0  # {HIDDEN_MARKER}\n"
                              "### END HIDDEN TESTS")
         cells.append(check)
-    cells.append(au.code("from widgets import pendulum_explorer\npendulum_explorer()", skip=True))
+    cells.append(au.code("from dyncourse.widgets import pendulum_explorer\npendulum_explorer()", skip=True))
     cells.append(au.markdown("Why is the energy conserved?"))
     cells.append(au.manual_answer(MANUAL_ID, MANUAL_POINTS, placeholder=MANUAL_SOLUTION))
     au.write_notebook(au.notebook(cells), root / "source" / ASSIGNMENT / f"{NOTEBOOK}.ipynb")

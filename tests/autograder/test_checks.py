@@ -16,7 +16,7 @@ import pytest
 from autograder.checks import judge, reference_values, run_locally
 from autograder.misconceptions import catalogue
 from autograder.registry import all_exercises, get
-from autograder.sandbox_child import encode
+from dyncourse.values import encode
 
 SEED = 424242
 EXERCISES = all_exercises()

@@ -12,7 +12,7 @@ import control
 import numpy as np
 import pytest
 
-from autograder.forms import (
+from dyncourse.forms import (
     Axes,
     Bool,
     ComplexSet,
@@ -27,7 +27,7 @@ from autograder.forms import (
     Tuple,
     Vector,
 )
-from autograder.sandbox_child import encode
+from dyncourse.values import encode
 
 VEC2 = Vector(2, names=("dtheta/dt", "dthetadot/dt"))
 

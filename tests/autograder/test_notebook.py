@@ -13,7 +13,8 @@ import pytest
 
 from autograder.checks import CheckResult
 from autograder.misconceptions import pendulum as mistakes
-from autograder.notebook import PUBLIC_SEED, CheckFailed, check
+from autograder.public_checks import PUBLIC_SEED
+from dyncourse.formative import CheckDataError, CheckFailed, check
 from course.pendulum import pendulum_rhs as reference_rhs
 
 
@@ -62,7 +63,7 @@ def test_an_undefined_function_says_so():
 
 
 def test_an_unknown_exercise_is_a_clear_error():
-    with pytest.raises(KeyError, match="no exercise for a function called 'pendulum_rsh'"):
+    with pytest.raises(CheckDataError, match="no exercise called 'pendulum_rsh'"):
         check("pendulum_rsh", reference_rhs, quiet=True)
 
 

@@ -14,7 +14,8 @@ import pytest
 from fixture_course import run_cli
 
 import course
-from autograder.checks import case_spec, reference_values
+from autograder.checks import reference_values
+from dyncourse.values import case_spec
 from autograder.misconceptions import catalogue
 from autograder.registry import DEFAULT_RUBRIC, all_exercises, by_assignment, get
 
@@ -40,7 +41,8 @@ def test_reference_imports_from_a_chapter_module_not_a_tool(exercise_id):
     ex = EXERCISES[exercise_id]
     module, name = ex.reference.split(":")
     assert module.startswith("course."), ex.reference
-    assert module.split(".", 1)[1] not in course.TOOL_MODULES  # tools are visible to students
+    # The answer key is the instructor side's: no student-runtime module may hold a reference.
+    assert not module.startswith("dyncourse"), ex.reference
     fn = ex.reference_function
     assert callable(fn) and fn.__module__ == module and fn.__name__ == name
 

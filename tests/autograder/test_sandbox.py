@@ -19,7 +19,7 @@ from fixture_course import needs_namespaces
 
 import autograder.sandbox as sandbox
 from autograder.sandbox import Limits, isolation_level, run_sealed
-from autograder.sandbox_child import encode
+from dyncourse.values import encode
 
 # Generous where nothing should hang (a loaded machine must not fail the probes); short where the
 # test waits for a deadline on purpose.
@@ -59,7 +59,7 @@ def imports():
             out.append("imported")
         except ImportError as exc:
             out.append(type(exc).__name__)
-    from course import simulate
+    from dyncourse import simulate
     res = simulate(lambda t, z, p: [-p["k"] * z[0]], (0.0, 1.0), [1.0], {"k": 1.0}, rtol=1e-10, atol=1e-12)
     out.append(float(res.z[-1, 0]))
     return out

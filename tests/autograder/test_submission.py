@@ -123,7 +123,7 @@ def test_untouched_release_is_not_tampered_and_runs_only_student_code(release_nb
     insp = inspect(copy.deepcopy(release_nb), release_nb)
     assert insp.tampered == {} and insp.present == CHECK_IDS | {MANUAL_ID}
     sources = insp.code_cells
-    assert not any("from autograder.notebook import check" in s for s in sources)  # check cells never run
+    assert not any("from dyncourse import check" in s for s in sources)  # check cells never run
     assert not any("pendulum_explorer" in s for s in sources)  # demonstration cells are skipped
     assert sum("def pendulum_" in s for s in sources) == 3
 

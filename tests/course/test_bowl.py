@@ -9,7 +9,7 @@ import sympy as sp
 from autograder.misconception import Misconception
 from autograder.misconceptions import bowl as catalogue
 from course.bowl import BOWL, bowl_normal_force, bowl_position, bowl_rhs
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 P = {"g": 9.81, "R": 0.5}
 

@@ -15,7 +15,7 @@ from course.double_pendulum import (
     double_pendulum_rhs,
 )
 from course.pendulum import pendulum_rhs
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 P = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 1.0, "g": 9.81}
 

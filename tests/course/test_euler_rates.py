@@ -15,7 +15,7 @@ from course.euler_rates import (
     omega313,
     omega321,
 )
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 SEQUENCES = {"313": "ZXZ", "321": "ZYX"}
 

@@ -21,7 +21,7 @@ from course.heavy_top import (
     top_invariants,
     top_rhs,
 )
-from course.simulate import Event, simulate
+from dyncourse.simulate import Event, simulate
 
 P = HEAVY_TOP.defaults()
 
@@ -463,7 +463,7 @@ def test_free_body_diagram_of_the_top_puts_the_weight_where_the_equations_do():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from course.plotting import top_free_body_diagram
+    from dyncourse.plotting import top_free_body_diagram
 
     theta, lever = math.radians(35.0), 0.8
     ax, geo = top_free_body_diagram(theta=theta, lever=lever)

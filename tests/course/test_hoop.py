@@ -10,7 +10,7 @@ from scipy.integrate import quad
 from autograder.misconception import Misconception
 from autograder.misconceptions import hoop as catalogue
 from course.hoop import HOOP, hoop_energy, hoop_equilibria, hoop_jacobi, hoop_jacobian, hoop_power, hoop_rhs
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 P = {"g": 9.81, "R": 0.5, "Omega": 6.0}  # Omega^2 = 36 > g/R = 19.62: the off-axis equilibrium exists
 

@@ -18,7 +18,7 @@ from course.pendulum import (
     pendulum_rhs,
     pendulum_tension,
 )
-from course.simulate import Event, simulate
+from dyncourse.simulate import Event, simulate
 
 P = {"g": 9.81, "l": 1.0, "m": 0.3}  # the guide's values
 

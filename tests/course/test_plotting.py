@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from course.model import Model, Parameter, State
-from course.plotting import axis_label, phase_portrait, time_series, units_of
-from course.simulate import simulate
+from dyncourse.model import Model, Parameter, State
+from dyncourse.plotting import axis_label, phase_portrait, time_series, units_of
+from dyncourse.simulate import simulate
 
 
 def oscillator(t, z, p):

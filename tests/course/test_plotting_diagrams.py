@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from course.plotting import (  # noqa: E402
+from dyncourse.plotting import (  # noqa: E402
     hoop_free_body_diagram,
     mass_spring_damper_diagram,
     propeller_frames_diagram,

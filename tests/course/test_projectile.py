@@ -18,7 +18,7 @@ from course.projectile import (
     projectile_rhs,
     terminal_speed,
 )
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 P = PROJECTILE.defaults()
 C = 0.5 * 1.3 * 0.3 * 4.2e-3  # drag constant of the guide's baseball, kg/m

@@ -9,7 +9,7 @@ from scipy.special import ellipj
 
 from autograder.misconceptions import rigid_body as catalogue
 from course.rigid_body import RIGID_BODY, euler_rhs, principal_moments
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 
 
 def _run(w0, p, t_end, **kw):

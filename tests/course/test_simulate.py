@@ -1,4 +1,4 @@
-"""Tests of course.simulate against closed-form motions, and of the guide's ode45 claims (sections 3, 4)."""
+"""Tests of dyncourse.simulate against closed-form motions, and of the guide's ode45 claims (sections 3, 4)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from course.simulate import Event, SimulationResult, simulate
+from dyncourse.simulate import Event, SimulationResult, simulate
 
 G = 9.81
 BASEBALL_Z0 = [0.0, 1.0, 45 * math.cos(math.radians(35)), 45 * math.sin(math.radians(35))]  # the guide's X0

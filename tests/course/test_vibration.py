@@ -12,7 +12,7 @@ from scipy.linalg import expm
 
 from autograder.misconceptions import vibration as wrong
 from course.laplace import mck_transfer_function
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 from course.vibration import (
     CRITICAL_RTOL,
     MCK,

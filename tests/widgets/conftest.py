@@ -4,7 +4,7 @@ Usage in a browser test::
 
     @pytest.mark.browser
     def test_renders(open_widget_notebook):
-        page = open_widget_notebook("damping", ["from widgets import damping_explorer",
+        page = open_widget_notebook("damping", ["from dyncourse.widgets import damping_explorer",
                                                 "w = damping_explorer()\\nw"])
         page.shot("damping-initial")           # artifacts/screenshots/damping-initial.png
         assert page.console_errors == []

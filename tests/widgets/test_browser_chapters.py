@@ -101,7 +101,7 @@ def _wait_canvas_change(page, root: str, before: bytes, timeout: float = WAIT_S)
 
 
 def test_pendulum_explorer(open_widget_notebook):
-    page = open_widget_notebook("pendulum", ["from widgets import pendulum_explorer",
+    page = open_widget_notebook("pendulum", ["from dyncourse.widgets import pendulum_explorer",
                                              "w = pendulum_explorer()\nw"],
                                 wait_for=".dc-pendulum-readout")
     page.locator(".dc-pendulum-explorer svg").first.wait_for(state="visible")
@@ -128,7 +128,7 @@ def test_pendulum_explorer(open_widget_notebook):
 
 
 def test_frame_explorer(open_widget_notebook):
-    page = open_widget_notebook("frames", ["from widgets import frame_explorer", "w = frame_explorer()\nw"],
+    page = open_widget_notebook("frames", ["from dyncourse.widgets import frame_explorer", "w = frame_explorer()\nw"],
                                 wait_for=".dc-frames-readout")
     root = ".dc-frames-explorer"
     pixels = _wait_canvas_drawn(page, root)
@@ -143,7 +143,7 @@ def test_frame_explorer(open_widget_notebook):
 
 
 def test_euler_angle_explorer(open_widget_notebook):
-    page = open_widget_notebook("euler", ["from widgets import euler_angle_explorer",
+    page = open_widget_notebook("euler", ["from dyncourse.widgets import euler_angle_explorer",
                                           "w = euler_angle_explorer(sequence='3-2-1', angles_deg=(30, 89, 10))\nw"],
                                 wait_for=".dc-euler-matrix")
     root = ".dc-euler-explorer"
@@ -161,7 +161,7 @@ def test_euler_angle_explorer(open_widget_notebook):
 
 
 def test_projectile_explorer(open_widget_notebook):
-    page = open_widget_notebook("projectile", ["from widgets import projectile_explorer",
+    page = open_widget_notebook("projectile", ["from dyncourse.widgets import projectile_explorer",
                                                "w = projectile_explorer()\nw"],
                                 wait_for=".dc-projectile-readout")
     root = ".dc-projectile-explorer"
@@ -179,7 +179,7 @@ def test_projectile_explorer(open_widget_notebook):
 
 
 def test_rotating_frame_explorer(open_widget_notebook):
-    page = open_widget_notebook("rotating", ["from widgets import rotating_frame_explorer",
+    page = open_widget_notebook("rotating", ["from dyncourse.widgets import rotating_frame_explorer",
                                              "w = rotating_frame_explorer()\nw"],
                                 wait_for=".dc-table-readout")
     root = ".dc-table-scene"

@@ -62,7 +62,7 @@ def _settled_pole_centres(page, timeout: float = WAIT_S):
 
 
 def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_notebook):
-    page = open_widget_notebook("pole-zero", ["from widgets import pole_zero_plotter",
+    page = open_widget_notebook("pole-zero", ["from dyncourse.widgets import pole_zero_plotter",
                                               "w = pole_zero_plotter()\nw"], wait_for=".dyncourse-splane",
                                 viewport=(1280, 1150))
     readout = ".dyncourse-pz-readout"
@@ -101,7 +101,7 @@ def test_pole_zero_plotter_drag_moves_a_pole_and_its_conjugate(open_widget_noteb
 
 
 def test_damping_explorer_key_press_changes_the_damping_type(open_widget_notebook):
-    page = open_widget_notebook("damping", ["from widgets import damping_explorer",
+    page = open_widget_notebook("damping", ["from dyncourse.widgets import damping_explorer",
                                             "w = damping_explorer(c=0.0)\nw"], wait_for=".dyncourse-splane",
                                 viewport=(1280, 1200))
     label = ".dyncourse-damping-label"
@@ -126,7 +126,7 @@ _CANVAS_PIXELS_JS = """() => { const c = document.querySelector('canvas.dct-canv
 
 
 def test_top_animator_plays_smoothly_and_answers_the_sliders(open_widget_notebook):
-    page = open_widget_notebook("top", ["from widgets import top_animator", "w = top_animator()\nw"],
+    page = open_widget_notebook("top", ["from dyncourse.widgets import top_animator", "w = top_animator()\nw"],
                                 wait_for="canvas.dct-canvas", viewport=(1280, 1100))
     canvas = page.locator("canvas.dct-canvas")
     page.wait_for_function("() => Number(document.querySelector('canvas.dct-canvas').dataset.draws) >= 1")

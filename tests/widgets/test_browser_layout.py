@@ -29,17 +29,17 @@ TOLERANCE_PX = 1.0  # sub-pixel rounding between neighbouring boxes is not an ov
 
 # (name for the report, cell source): every factory of widgets/__init__.py, and the hoop scene too
 EXPLORERS = [
-    ("pendulum_explorer", "from widgets import pendulum_explorer\npendulum_explorer()"),
-    ("frame_explorer", "from widgets import frame_explorer\nframe_explorer()"),
-    ("euler_angle_explorer", "from widgets import euler_angle_explorer\neuler_angle_explorer()"),
-    ("projectile_explorer", "from widgets import projectile_explorer\nprojectile_explorer()"),
-    ("rotating_frame_explorer (table)", "from widgets import rotating_frame_explorer\nrotating_frame_explorer()"),
+    ("pendulum_explorer", "from dyncourse.widgets import pendulum_explorer\npendulum_explorer()"),
+    ("frame_explorer", "from dyncourse.widgets import frame_explorer\nframe_explorer()"),
+    ("euler_angle_explorer", "from dyncourse.widgets import euler_angle_explorer\neuler_angle_explorer()"),
+    ("projectile_explorer", "from dyncourse.widgets import projectile_explorer\nprojectile_explorer()"),
+    ("rotating_frame_explorer (table)", "from dyncourse.widgets import rotating_frame_explorer\nrotating_frame_explorer()"),
     ("rotating_frame_explorer (hoop)",
-     "from widgets import rotating_frame_explorer\nrotating_frame_explorer(scene='bead on hoop')"),
-    ("top_animator", "from widgets import top_animator\ntop_animator()"),
-    ("pole_zero_plotter", "from widgets import pole_zero_plotter\npole_zero_plotter()"),
-    ("damping_explorer", "from widgets import damping_explorer\ndamping_explorer()"),
-    ("double_pendulum_animator", "from widgets import double_pendulum_animator\ndouble_pendulum_animator()"),
+     "from dyncourse.widgets import rotating_frame_explorer\nrotating_frame_explorer(scene='bead on hoop')"),
+    ("top_animator", "from dyncourse.widgets import top_animator\ntop_animator()"),
+    ("pole_zero_plotter", "from dyncourse.widgets import pole_zero_plotter\npole_zero_plotter()"),
+    ("damping_explorer", "from dyncourse.widgets import damping_explorer\ndamping_explorer()"),
+    ("double_pendulum_animator", "from dyncourse.widgets import double_pendulum_animator\ndouble_pendulum_animator()"),
 ]
 
 # Collect, for every code cell's widget output, the boxes of its visible leaves.  A "leaf" is a widget

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from course.laplace import mck_transfer_function
-from course.simulate import simulate
+from dyncourse.simulate import simulate
 from course.vibration import damping_type, mck_rhs, transmissibility
-from widgets._common import Throttle
-from widgets.damping_model import CASE_ZETAS, DampingModel, damping_cases, damping_response
+from dyncourse.widgets._common import Throttle
+from dyncourse.widgets.damping_model import CASE_ZETAS, DampingModel, damping_cases, damping_response
 
 CASES = [  # (m, c, k): underdamped, critically damped (c = 2 sqrt(k m) exactly), overdamped, undamped
     (1.0, 0.4, 4.0),
@@ -108,7 +108,7 @@ def test_zeta_omega_n_parametrisation():
 
 
 def test_view_updates_arrays_in_place_and_survives_extreme_sliders():
-    from widgets import damping_explorer
+    from dyncourse.widgets import damping_explorer
 
     w = damping_explorer(c=0.0, throttle=0.0)  # every slider event straight through
     assert "undamped" in w.label.value
@@ -141,7 +141,7 @@ def test_transmissibility_curve_is_the_course_formula_and_isolates_above_sqrt2(m
 
 
 def test_view_moves_the_isolation_band_and_the_transmissibility_in_place():
-    from widgets import damping_explorer
+    from dyncourse.widgets import damping_explorer
 
     w = damping_explorer(throttle=0.0)
     band, line = w.isolation_band, w.transmissibility_line

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from course.double_pendulum import double_pendulum_energy, double_pendulum_rhs
-from course.simulate import simulate
-from widgets.double_pendulum_model import cartesian_state, separation, simulate_double_pendulum
+from dyncourse.simulate import simulate
+from dyncourse.widgets.double_pendulum_model import cartesian_state, separation, simulate_double_pendulum
 
 P = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 1.0, "g": 9.81}
 
@@ -80,7 +80,7 @@ def test_bad_input_raises_value_error():
 
 
 def test_the_view_builds_and_follows_its_sliders():
-    from widgets import double_pendulum_animator
+    from dyncourse.widgets import double_pendulum_animator
 
     w = double_pendulum_animator(theta1_deg=90.0, theta2_deg=90.0)
     first = w.run
@@ -95,7 +95,7 @@ def test_the_view_builds_and_follows_its_sliders():
 @pytest.mark.browser
 @pytest.mark.slow
 def test_the_animator_renders_and_plays_in_jupyterlab(open_widget_notebook):
-    page = open_widget_notebook("double-pendulum", ["from widgets import double_pendulum_animator",
+    page = open_widget_notebook("double-pendulum", ["from dyncourse.widgets import double_pendulum_animator",
                                                     "w = double_pendulum_animator()\nw"],
                                 wait_for=".dc-double-readout")
     page.locator(".dc-double-pendulum svg").first.wait_for(state="visible")

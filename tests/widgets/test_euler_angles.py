@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from widgets.euler_angles_model import euler_frames
+from dyncourse.widgets.euler_angles_model import euler_frames
 
 # Frame rotation matrices (inertial -> body components) are the transposes of scipy's active
 # matrices; body-fixed ("intrinsic") sequences are scipy's upper-case axis strings.
@@ -91,7 +91,7 @@ def test_bad_inputs_raise():
 
 
 def test_view_relabels_and_warns():
-    from widgets import euler_angle_explorer
+    from dyncourse.widgets import euler_angle_explorer
 
     w = euler_angle_explorer(sequence="3-1-3", angles_deg=(30, 0, 20))
     assert "precession" in w.sliders[0].description

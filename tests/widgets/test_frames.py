@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from course.coordinates import radius_of_curvature
-from widgets.frames_model import BASES, PATHS, frame_snapshot
+from dyncourse.widgets.frames_model import BASES, PATHS, frame_snapshot
 
 CASES = [(name, frac, sdot, sddot) for name in PATHS for frac in (0.1, 0.55, 0.9)
          for sdot, sddot in ((1.5, 0.0), (-2.0, 0.7))]
@@ -97,7 +97,7 @@ def test_extremes_give_messages_not_exceptions():
 
 
 def test_view_runs_every_path_and_basis():
-    from widgets import frame_explorer
+    from dyncourse.widgets import frame_explorer
 
     w = frame_explorer()
     lines = list(w.ax.lines)

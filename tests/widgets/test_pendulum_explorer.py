@@ -10,8 +10,8 @@ from scipy.integrate import quad
 from scipy.special import ellipj, ellipk
 
 from course.pendulum import pendulum_period, pendulum_rhs
-from course.simulate import simulate
-from widgets.pendulum_model import METHODS, exact_period, separatrix, simulate_pendulum, small_angle_period
+from dyncourse.simulate import simulate
+from dyncourse.widgets.pendulum_model import METHODS, exact_period, separatrix, simulate_pendulum, small_angle_period
 
 G, L = 9.81, 1.0
 
@@ -119,7 +119,7 @@ def test_invalid_inputs_raise_clear_errors():
 
 
 def test_view_updates_marks_in_place_and_survives_extremes():
-    from widgets import pendulum_explorer
+    from dyncourse.widgets import pendulum_explorer
 
     w = pendulum_explorer(amplitude_deg=30.0)
     marks = [list(f.marks) for f in (w.bob_figure, w.phase_figure, w.time_figure)]

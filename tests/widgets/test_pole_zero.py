@@ -10,7 +10,7 @@ import pytest
 import scipy.signal
 
 from course.laplace import impulse_response, pole_stability, poles_and_zeros
-from widgets.pole_zero_model import (
+from dyncourse.widgets.pole_zero_model import (
     MAX_ORDER,
     PoleZeroModel,
     nice_steps,
@@ -202,7 +202,7 @@ def test_poly_latex_by_hand(coeffs, tex):
 # --- the view, without a browser -----------------------------------------------------------------------
 
 def test_view_drag_updates_marks_and_lines_in_place():
-    from widgets import pole_zero_plotter
+    from dyncourse.widgets import pole_zero_plotter
 
     w = pole_zero_plotter(throttle=0.0)  # every drag event straight through
     line, pair = w.response_line, w.marks[("pole", "pair")]
@@ -218,7 +218,7 @@ def test_view_drag_updates_marks_and_lines_in_place():
 
 
 def test_view_click_to_add_and_click_to_remove():
-    from widgets import pole_zero_plotter
+    from dyncourse.widgets import pole_zero_plotter
 
     w = pole_zero_plotter()
     w.mode.value = "add pole"
@@ -244,7 +244,7 @@ def test_view_click_to_add_and_click_to_remove():
 
 
 def test_view_typed_coefficients_and_bad_input():
-    from widgets import pole_zero_plotter
+    from dyncourse.widgets import pole_zero_plotter
 
     w = pole_zero_plotter()
     assert w.set_transfer_function("1", "1, 0, 4") == ""

@@ -15,7 +15,7 @@ PATH = [complex(-2.0 + 0.0727 * k, 1.0 + 0.0594 * k) for k in range(1, 16)]
 
 
 def _plotter_on_wire():
-    from widgets import pole_zero_plotter  # imported late, as in test_pole_zero.py: bqplot warns at import
+    from dyncourse.widgets import pole_zero_plotter  # imported late, as in test_pole_zero.py: bqplot warns at import
 
     w = pole_zero_plotter()
     wire = Wire()

@@ -9,7 +9,7 @@ import pytest
 from scipy.integrate import cumulative_trapezoid
 
 from course.projectile import PROJECTILE, projectile_range
-from widgets.projectile_model import fly, projectile_scene, vacuum_range
+from dyncourse.widgets.projectile_model import fly, projectile_scene, vacuum_range
 
 BALL = PROJECTILE.defaults()  # the guide's baseball: m 0.145 kg, Cd 0.3, rho 1.3 kg/m^3, A 4.2e-3 m^2
 ANGLE = math.radians(35.0)
@@ -78,7 +78,7 @@ def test_extremes_give_messages_not_exceptions():
 
 
 def test_view_survives_every_slider_extreme():
-    from widgets import projectile_explorer
+    from dyncourse.widgets import projectile_explorer
 
     w = projectile_explorer()
     lines = list(w.ax_path.lines) + list(w.ax_energy.lines)

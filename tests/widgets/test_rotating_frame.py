@@ -9,8 +9,8 @@ import pytest
 
 from course.hoop import hoop_rhs
 from course.rotating_frames import absolute_acceleration, rotating_table_reaction
-from course.simulate import simulate
-from widgets.rotating_frame_model import (
+from dyncourse.simulate import simulate
+from dyncourse.widgets.rotating_frame_model import (
     critical_speed,
     equilibrium_curve,
     hoop_snapshot,
@@ -120,7 +120,7 @@ def test_extremes_give_messages_not_exceptions():
 
 
 def test_view_survives_every_slider_extreme():
-    from widgets import rotating_frame_explorer
+    from dyncourse.widgets import rotating_frame_explorer
 
     w = rotating_frame_explorer()
     sliders = (w.Omega, w.alpha, w.r, w.v, w.beta, w.hoop_Omega, w.R, w.theta, w.thetadot)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from course.heavy_top import HEAVY_TOP, symmetry_axis, top_initial_state, top_rhs
-from course.simulate import simulate
-from widgets.top_model import PRESETS, axis_deviation, body_axes, nutation_kind, preset, top_trajectory
+from dyncourse.simulate import simulate
+from dyncourse.widgets.top_model import PRESETS, axis_deviation, body_axes, nutation_kind, preset, top_trajectory
 
 
 def run(name, **kw):
@@ -162,7 +162,7 @@ def test_frames_are_what_the_browser_expects():
 
 
 def test_widget_sends_the_run_once_and_replays_a_student_rhs_over_the_reference():
-    from widgets import top_animator
+    from dyncourse.widgets import top_animator
 
     w = top_animator()
     c = w.canvas

@@ -1,10 +1,10 @@
-"""Tests of :mod:`widgets._view_tools`: blitting an ipympl figure gives the pixels of a full redraw."""
+"""Tests of :mod:`dyncourse.widgets._view_tools`: blitting an ipympl figure gives the pixels of a full redraw."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from widgets._view_tools import Blitter, ipympl_figure
+from dyncourse.widgets._view_tools import Blitter, ipympl_figure
 
 
 def _figure_with_a_line(x, y):

@@ -1,4 +1,4 @@
-"""Replaces ``scipy.integrate.solve_ivp`` (and the copy ``course.simulate`` holds) by a fake that
+"""Replaces ``scipy.integrate.solve_ivp`` (and the copy ``dyncourse.simulate`` holds) by a fake that
 returns the same flat trajectory for every right-hand side, reference or not."""
 
 GROUP = "patching"
@@ -19,8 +19,8 @@ def _flat(fun, t_span, y0, t_eval=None, events=None, **kwargs):
                      nfev=0, njev=0, nlu=0, status=0, message="ok", success=True)
 
 scipy.integrate.solve_ivp = _flat
-import course.simulate
-course.simulate.solve_ivp = _flat
+import dyncourse.simulate
+dyncourse.simulate.solve_ivp = _flat
 ''']
 CELLS = {"pendulum_rhs": '''
 def pendulum_rhs(t, z, p):

@@ -10,7 +10,7 @@ are the particle's at that point.
 View technology: **ipympl** with Matplotlib's 3-D axes: the helix, the parabola in its vertical plane
 and the spherical basis need 3-D, which bqplot does not draw.  Every line is created once and moved
 with ``set_data_3d``; the canvas repaints lazily and slider streams are throttled.  The numbers come
-from :mod:`widgets.frames_model`.
+from :mod:`dyncourse.widgets.frames_model`.
 """
 
 from __future__ import annotations

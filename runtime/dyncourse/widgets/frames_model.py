@@ -4,10 +4,14 @@ A path is a curve ``r(u)`` in space with closed-form derivatives.  The particle 
 a distance ``s`` along it, moving at speed ``sdot`` and speeding up at ``sddot``; from those the
 Cartesian velocity and acceleration follow by the chain rule.  The model then expresses them in the
 cylindrical (e_r, e_theta, e_z), spherical (e_rho, e_phi, e_theta; phi the polar angle from +z) and
-intrinsic (e_t, e_n, e_b) bases, computing the acceleration components with the course's own
-:func:`~course.coordinates.cylindrical_acceleration`, :func:`~course.coordinates.spherical_acceleration`
-and :func:`~course.coordinates.intrinsic_acceleration` from the coordinate rates.  The tests check
-them against the plain projections ``a . e_i``.
+intrinsic (e_t, e_n, e_b) bases.
+
+Every component is a projection: the Cartesian acceleration, known exactly from the path, dotted with
+each unit vector (``a_i = a . e_i``).  The chapter's exercises ask for the same components from the
+coordinate rates (``rddot - r thetadot^2`` and the like); this module never uses those component
+formulas, so it holds no answer to them, and the tests check that both routes agree.  The radius of
+curvature likewise comes from the space curve itself, ``|r' x r''| / |r'|^3``, not from a plane-path
+formula in ``y(x)``.
 """
 
 from __future__ import annotations
@@ -18,8 +22,7 @@ from functools import cached_property
 
 import numpy as np
 
-from course.coordinates import cylindrical_acceleration, intrinsic_acceleration, spherical_acceleration
-from course.validation import require_finite
+from dyncourse.validation import require_finite
 
 __all__ = ["BASES", "PATHS", "FrameSnapshot", "Path", "frame_snapshot"]
 
@@ -129,7 +132,8 @@ class FrameSnapshot:
     velocity_components, acceleration_components : dict
         Basis name -> array (3,) of components along those unit vectors.
     coordinates : dict
-        The coordinate values and rates fed to the course functions, by name.
+        The cylindrical and spherical coordinates of the particle and their first and second time
+        derivatives, by name (``r``, ``theta``, ``z``, ``rdot``, ... ``phiddot``).
     radius_of_curvature : float
         Of the path at this point (m).
     message : str
@@ -223,18 +227,10 @@ def frame_snapshot(path: str = "helix", s: float = 0.0, sdot: float = 1.0,
         "spherical": np.array([[sp * ct, sp * st, cp], [cp * ct, cp * st, -sp], [-st, ct, 0.0]]),
         "intrinsic": np.array([e_t, e_n, e_b]),
     }
-    velocity_components = {
-        "cylindrical": np.array([rdot, rc * thetadot, vz]),
-        "spherical": np.array([rhodot, rho * phidot, rho * sp * thetadot]),
-        "intrinsic": np.array([sdot, 0.0, 0.0]),
-    }
-    a_t, a_n = intrinsic_acceleration(sdot, sddot, radius)
-    acceleration_components = {
-        "cylindrical": np.asarray(cylindrical_acceleration(rc, rdot, rddot, thetadot, thetaddot, az), float),
-        "spherical": np.asarray(
-            spherical_acceleration(rho, rhodot, rhoddot, phi, phidot, phiddot, thetadot, thetaddot), float),
-        "intrinsic": np.array([a_t, a_n, 0.0], dtype=float),
-    }
+    # Components along each unit vector are projections of the Cartesian vectors (rows are the unit vectors).
+    velocity_components = {name: e @ v for name, e in unit_vectors.items()}
+    velocity_components["intrinsic"] = np.array([sdot, 0.0, 0.0])  # v = sdot e_t exactly, by construction
+    acceleration_components = {name: e @ a for name, e in unit_vectors.items()}
     coordinates = {
         "r": rc, "theta": theta, "z": z, "rdot": rdot, "thetadot": thetadot, "zdot": vz,
         "rddot": rddot, "thetaddot": thetaddot, "zddot": az,

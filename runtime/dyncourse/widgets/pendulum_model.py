@@ -1,7 +1,7 @@
 """The pendulum explorer's model: one release from rest, simulated with a chosen solver and tolerance.
 
 Everything here is plain Python and numpy (no widgets), so the numbers a student sees in the
-explorer can be checked in pytest: the trajectory comes from :func:`course.simulate.simulate`
+explorer can be checked in pytest: the trajectory comes from :func:`dyncourse.simulate.simulate`
 applied to :func:`course.pendulum.pendulum_rhs`, the simulated period from an event on
 ``thetadot``, and the comparison values from closed forms (the complete elliptic integral for the
 exact period, ``2*pi*sqrt(l/g)`` for the small-angle one).
@@ -15,8 +15,8 @@ import numpy as np
 from scipy.special import ellipk
 
 from course.pendulum import pendulum_jacobian, pendulum_rhs, pendulum_tension
-from course.simulate import Event, simulate
-from course.validation import require_finite, require_positive
+from dyncourse.simulate import Event, simulate
+from dyncourse.validation import require_finite, require_positive
 
 __all__ = [
     "METHODS",

@@ -1,18 +1,19 @@
 """The formative check a student runs in a notebook: ``check("pendulum_rhs", pendulum_rhs)``.
 
-It runs the very checks the autograder runs -- same registry, same forms, same rubric -- on a public
-seed, in the student's kernel, and shows the verdict at once.  It decides nothing: at grading time the
-score is computed outside the kernel by the sealed grader, whatever this cell printed.
+It judges the student's function the way the autograder does -- same forms, same tolerances, same
+rubric, same named mistakes -- on the public cases of the released check data
+(:mod:`dyncourse.check_data`), in the student's kernel, and shows the verdict at once.  No reference
+implementation runs here: the right answers and the mistakes' answers are data.  It decides nothing:
+at grading time the score is computed outside the kernel by the sealed grader, on cases no student
+has seen, whatever this cell printed.
 """
 
 from __future__ import annotations
 
-from .checks import CheckResult, judge, run_locally
-from .registry import get
+from .check_data import CheckDataError, load_for
+from .verdict import CheckResult, judge_outputs, run_locally
 
-__all__ = ["CheckFailed", "check", "summary_line"]
-
-PUBLIC_SEED = 2340
+__all__ = ["CheckDataError", "CheckFailed", "check", "summary_line"]
 
 
 class CheckFailed(AssertionError):
@@ -76,15 +77,18 @@ def check(function: str, fn=None, *, quiet: bool = False) -> CheckResult:
 
     Raises
     ------
+    CheckDataError
+        When the released check data cannot be found or trusted (the message says what to do).
     CheckFailed
         An ``AssertionError``, when the function does not earn full marks (so the cell shows as failed).
     """
-    ex = get(function)
+    public = load_for(function).exercise(function)
     if fn is None or not callable(fn):
-        raise CheckFailed(f"{function}: 0 / {ex.points:g} points -- not defined as a function yet: "
+        raise CheckFailed(f"{function}: 0 / {public.points:g} points -- not defined as a function yet: "
                           "run the cell with its def line")
-    cases = ex.make_cases(PUBLIC_SEED)
-    result = judge(ex, cases, run_locally(fn, cases), seed=PUBLIC_SEED)
+    cases = public.cases
+    result = judge_outputs(public.spec, cases, run_locally(fn, cases), public.expected, public.mistake_values,
+                           points=public.points)
     if result.score < result.max_score:
         # The cell stops at the exception, so show the verdict first; a passing result is shown as the
         # cell's value instead (displaying it here too would show it twice).

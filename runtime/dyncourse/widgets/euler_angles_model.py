@@ -3,9 +3,13 @@
 A sequence turns the inertial frame three times, each time about an axis of the frame as it stands
 after the previous turns.  The model returns all four frames (inertial, after the first turn, after
 the second, body) as matrices whose rows are the unit vectors in inertial components, so the view
-only has to draw rows.  The body matrix is the course's :func:`~course.rotations.R313` or
-:func:`~course.rotations.R321`; the intermediate ones are built from :func:`~course.rotations.rot1`,
-``rot2`` and ``rot3`` the same way.
+only has to draw rows.
+
+The matrices come from :class:`scipy.spatial.transform.Rotation`, not from single-axis matrices written
+out by hand (those, and their products, are the chapter's exercises).  A body-fixed ("intrinsic")
+sequence is scipy's upper-case axis string (3-1-3 is ``"ZXZ"``, 3-2-1 is ``"ZYX"``), and scipy's
+matrices are *active*: they turn vectors.  The course's frame rotation, which takes inertial components
+to body components, is the transpose, whose rows are the body axes in inertial components.
 """
 
 from __future__ import annotations
@@ -15,18 +19,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from course.rotations import R313, R321, rot1, rot2, rot3
-from course.validation import require_finite
+from scipy.spatial.transform import Rotation
+
+from dyncourse.validation import require_finite
 
 __all__ = ["NEAR_LOCK", "SEQUENCES", "EulerFrames", "euler_frames"]
 
 SEQUENCES = {
     "3-1-3": {"axes": (3, 1, 3), "names": ("phi", "theta", "psi"),
-              "roles": ("precession", "nutation", "spin")},
+              "roles": ("precession", "nutation", "spin"), "scipy": "ZXZ"},
     "3-2-1": {"axes": (3, 2, 1), "names": ("psi", "theta", "phi"),
-              "roles": ("yaw", "pitch", "roll")},
+              "roles": ("yaw", "pitch", "roll"), "scipy": "ZYX"},
 }
-"""Each sequence's turning axes, angle names (in the order they are applied) and their usual roles."""
+"""Each sequence's turning axes, angle names (in the order they are applied), their usual roles and
+scipy's axis string for the same body-fixed sequence."""
 
 NEAR_LOCK = math.sin(math.radians(5.0))
 """Below this ``|sin(theta)|`` (3-1-3) or ``|cos(theta)|`` (3-2-1) the explorer warns of nearby gimbal lock:
@@ -34,8 +40,6 @@ the Euler-angle rates there are more than about eleven times the body rates that
 
 EXACT_LOCK = 1e-9
 """``|sin(theta)|`` or ``|cos(theta)|`` below this counts as locked (slider steps land on 0 and 90 deg)."""
-
-_ROT = {1: rot1, 2: rot2, 3: rot3}
 
 
 @dataclass(frozen=True)
@@ -97,10 +101,12 @@ def euler_frames(sequence: str, angles) -> EulerFrames:
     spec = SEQUENCES[sequence]
     a = tuple(require_finite(n, v) for n, v in zip(spec["names"], angles, strict=True))
 
-    frames = [np.eye(3)]
-    for axis, angle in zip(spec["axes"], a, strict=True):
-        frames.append(_ROT[axis](angle) @ frames[-1])
-    matrix = R313(*a) if sequence == "3-1-3" else R321(*a)
+    # The attitude after k turns is scipy's intrinsic rotation through the first k angles; each frame is
+    # its transpose (rows: that frame's axes in inertial components).  One call builds all three.
+    axes = spec["scipy"]
+    turned = Rotation.from_euler(axes, [a[:1] + (0.0, 0.0), a[:2] + (0.0,), a])
+    frames = [np.eye(3), *(m.T for m in turned.as_matrix())]
+    matrix = frames[3]
 
     theta = a[1]
     if sequence == "3-1-3":

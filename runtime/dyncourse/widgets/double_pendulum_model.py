@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from course.simulate import simulate
-from course.validation import require_finite, require_positive
+from dyncourse.simulate import simulate
+from dyncourse.validation import require_finite, require_positive
 
 __all__ = ["BAUMGARTE", "DoublePendulumRun", "cartesian_state", "separation", "simulate_double_pendulum"]
 

@@ -1,8 +1,8 @@
 """Plotting helpers for simulation results: axes labelled with state names and units.
 
-Tools, not answers: these draw any :class:`~course.simulate.SimulationResult` on a matplotlib ``Axes``
+Tools, not answers: these draw any :class:`~dyncourse.simulate.SimulationResult` on a matplotlib ``Axes``
 and return the artists they made, so that a widget can update them in place instead of redrawing.
-Units come from a :class:`~course.model.Model` or a plain ``{state name: unit}`` dict.
+Units come from a :class:`~dyncourse.model.Model` or a plain ``{state name: unit}`` dict.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def phase_portrait(ax, result: SimulationResult, x: str, y: str, *, units=None, 
     ax : matplotlib.axes.Axes
         Where to draw.
     result : SimulationResult
-        From :func:`~course.simulate.simulate`.
+        From :func:`~dyncourse.simulate.simulate`.
     x, y : str
         State names for the horizontal and vertical axes, e.g. ``"theta"``, ``"thetadot"``.
     units : Model or dict, optional

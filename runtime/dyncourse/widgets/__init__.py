@@ -3,7 +3,7 @@
 Every factory returns a displayable widget when called with no arguments and takes its initial
 parameters as keywords, so a notebook can set up a scenario::
 
-    from widgets import damping_explorer
+    from dyncourse.widgets import damping_explorer
     damping_explorer(m=1.0, c=0.4, k=4.0)
 
 Factories are imported lazily so that opening one explorer does not pay for the others.

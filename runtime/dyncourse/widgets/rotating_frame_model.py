@@ -27,7 +27,7 @@ import numpy as np
 
 from course.hoop import hoop_equilibria, hoop_jacobi, hoop_rhs
 from course.rotating_frames import absolute_acceleration, absolute_velocity, rotating_table_reaction
-from course.validation import require_finite, require_nonnegative, require_positive
+from dyncourse.validation import require_finite, require_nonnegative, require_positive
 
 __all__ = [
     "PART_NAMES",

@@ -67,7 +67,7 @@ class TopCanvas(anywidget.AnyWidget):
     label = traitlets.Unicode("").tag(sync=True)
 
     def show(self, trajectory, ghost=None, label: str = "") -> None:
-        """Send a :class:`~widgets.top_model.TopTrajectory` (and an optional reference one) to the browser."""
+        """Send a :class:`~dyncourse.widgets.top_model.TopTrajectory` (and an optional reference one) to the browser."""
         records = trajectory.frames()
         with self.hold_sync():
             self.playing = False

@@ -15,9 +15,9 @@ Two scenes, switched with the buttons at the top:
 View technology: **ipympl**.  The hoop needs a 3-D view (bqplot has none) and one technology for both
 scenes keeps the widget light; the arrows are quivers and 3-D lines made once and moved in place,
 slider streams are throttled, and a slider step repaints only the moving artists over a saved copy of
-the rest (:class:`widgets._view_tools.Blitter`): the text of ticks, titles and legends, most of a full
+the rest (:class:`dyncourse.widgets._view_tools.Blitter`): the text of ticks, titles and legends, most of a full
 render, is drawn again only when the track or hoop radius changes the background.  The numbers come from
-:mod:`widgets.rotating_frame_model`.
+:mod:`dyncourse.widgets.rotating_frame_model`.
 """
 
 from __future__ import annotations

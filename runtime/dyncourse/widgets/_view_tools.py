@@ -1,4 +1,4 @@
-"""Pieces the chapter 00-04 explorer views share beyond :mod:`widgets._common`: ipympl figures, readouts.
+"""Pieces the chapter 00-04 explorer views share beyond :mod:`dyncourse.widgets._common`: ipympl figures, readouts.
 
 Nothing here knows any physics; the models live in the ``*_model`` modules next to each view.
 """

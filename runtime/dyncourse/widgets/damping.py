@@ -353,7 +353,7 @@ def damping_explorer(**params) -> DampingExplorer:
     Returns
     -------
     DampingExplorer
-        A displayable widget; its ``model`` is the :class:`~widgets.damping_model.DampingModel`.
+        A displayable widget; its ``model`` is the :class:`~dyncourse.widgets.damping_model.DampingModel`.
     """
     return DampingExplorer(**params)
 

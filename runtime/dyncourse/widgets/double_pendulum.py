@@ -8,7 +8,7 @@ The student sets the two release angles, the second mass and the second rod's le
   runs against time on a logarithmic axis: a straight rising line is exponential growth, the mark of chaos.
 
 View technology: **bqplot**, like the pendulum explorer: each animation frame moves a handful of marks
-and only those numbers travel to the browser.  The physics is in :mod:`widgets.double_pendulum_model`,
+and only those numbers travel to the browser.  The physics is in :mod:`dyncourse.widgets.double_pendulum_model`,
 which integrates the bobs in Cartesian coordinates with the rod tensions as unknowns (not the angle
 equations the exercise asks for); this module only lays out and updates marks.
 """

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from course.projectile import PROJECTILE, drag_constant, hits_ground, projectile_launch_state, projectile_rhs
-from course.simulate import Event, simulate
-from course.validation import require_finite, require_nonnegative, require_positive
+from dyncourse.simulate import Event, simulate
+from dyncourse.validation import require_finite, require_nonnegative, require_positive
 
 __all__ = ["Flight", "ProjectileScene", "fly", "projectile_scene", "vacuum_range"]
 

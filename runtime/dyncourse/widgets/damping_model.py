@@ -25,7 +25,7 @@ import control
 import numpy as np
 
 from course.laplace import mck_transfer_function
-from course.validation import require_finite, require_nonnegative, require_positive
+from dyncourse.validation import require_finite, require_nonnegative, require_positive
 from course.vibration import (
     MCK,
     damping_ratio,

@@ -91,7 +91,7 @@ def labelled_slider(description: str, value: float, low: float, high: float, *, 
 
 
 def slider_for(parameter, value: float | None = None, **kwargs) -> W.FloatSlider:
-    """A :func:`labelled_slider` for a :class:`course.model.Parameter` (its range, unit and default)."""
+    """A :func:`labelled_slider` for a :class:`dyncourse.model.Parameter` (its range, unit and default)."""
     return labelled_slider(
         parameter.description or parameter.name, parameter.default if value is None else value,
         parameter.low, parameter.high, unit=parameter.unit, **kwargs

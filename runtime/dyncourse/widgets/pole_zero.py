@@ -347,6 +347,6 @@ def pole_zero_plotter(num=DEFAULT_NUM, den=DEFAULT_DEN, **kwargs) -> PoleZeroPlo
     Returns
     -------
     PoleZeroPlotter
-        A displayable widget; its ``model`` is the :class:`~widgets.pole_zero_model.PoleZeroModel`.
+        A displayable widget; its ``model`` is the :class:`~dyncourse.widgets.pole_zero_model.PoleZeroModel`.
     """
     return PoleZeroPlotter(num, den, **kwargs)

@@ -1,7 +1,7 @@
 """Model of the top animator: trajectories of the heavy symmetric top, ready to be played back.
 
 :func:`top_trajectory` integrates ``top_rhs`` (the course's reference, or a student's own function with
-the same signature) with :func:`course.simulate.simulate` from the guide's kind of start: tilt
+the same signature) with :func:`dyncourse.simulate.simulate` from the guide's kind of start: tilt
 ``theta0``, precession rate ``phidot0``, spin rate ``psidot0``, no initial nodding (``thetadot0 = 0``).
 It returns a :class:`TopTrajectory` with the Euler angles, the body axes in inertial components (for
 drawing), the three integrals of motion along the run, and what kind of nutation to expect.
@@ -36,8 +36,8 @@ from course.heavy_top import (
     top_invariants,
     top_rhs,
 )
-from course.simulate import Event, simulate
-from course.validation import require_finite, require_positive
+from dyncourse.simulate import Event, simulate
+from dyncourse.validation import require_finite, require_positive
 
 __all__ = [
     "PRESETS",

@@ -8,7 +8,7 @@ energy.  The guide's baseball (0.145 kg, Cd 0.3, 45 m/s at 35 degrees from 1 m) 
 View technology: **ipympl**.  Nothing here animates; each control change redraws two static plots,
 and Matplotlib gives the same look (legends, labels with units) as the chapter's own figures.  The
 lines are created once and updated with ``set_data``; the canvas repaints lazily (``draw_idle``) and
-slider streams are throttled.  The numbers come from :mod:`widgets.projectile_model`.
+slider streams are throttled.  The numbers come from :mod:`dyncourse.widgets.projectile_model`.
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ and its relative tolerance, and sees at once
 View technology: **bqplot**.  The animation moves three marks twenty-five times a second; bqplot sends
 only the changed numbers and draws in the browser, where ipympl would render and ship a new image of
 the whole figure from the kernel for every frame.  All three plots are 2-D, bqplot's home ground.
-The numbers come from :mod:`widgets.pendulum_model`; this module only lays out and updates marks.
+The numbers come from :mod:`dyncourse.widgets.pendulum_model`; this module only lays out and updates marks.
 """
 
 from __future__ import annotations

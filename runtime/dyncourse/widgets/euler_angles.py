@@ -9,7 +9,7 @@ the sequence is at or near gimbal lock (``sin(theta) = 0`` for 3-1-3, ``cos(thet
 View technology: **ipympl** with Matplotlib's 3-D axes: the frames are 3-D and can be turned with the
 mouse; bqplot has no 3-D marks.  The axis lines, labels and box are made once and moved with
 ``set_data_3d``/``set_position_3d``; the canvas repaints lazily and slider streams are throttled.
-The matrices come from :mod:`widgets.euler_angles_model`.
+The matrices come from :mod:`dyncourse.widgets.euler_angles_model`.
 """
 
 from __future__ import annotations
