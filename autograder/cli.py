@@ -22,7 +22,8 @@ def _course_root(args) -> Path:
 
 def _add_course_option(p) -> None:
     p.add_argument("--course", default=None, metavar="DIR",
-                   help="nbgrader course root holding source/<assignment>/ (default: the project's assignments/)")
+                   help="nbgrader course root holding source/<assignment>/ (default: $DYNCOURSE_COURSE, else the "
+                        "project's assignments/)")
 
 
 def _cmd_release(args) -> int:
@@ -155,7 +156,8 @@ def _cmd_lab(args) -> int:
     from .lab import lab_command
 
     cmd = lab_command(instructor=args.instructor, port=args.port, work=Path(args.work) if args.work else None,
-                      dry_run=args.dry_run, root=_course_root(args))
+                      dry_run=args.dry_run, root=_course_root(args),
+                      student_env=Path(args.student_env) if args.student_env else None)
     if args.dry_run:
         print(" ".join(cmd))
     return 0
@@ -248,6 +250,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=8888)
     p.add_argument("--work", default=None, metavar="DIR", help="the student's working folder (default: work/)")
     p.add_argument("--dry-run", action="store_true", help="prepare the folders and print the command only")
+    p.add_argument("--student-env", default=None, metavar="VENV",
+                   help="run the student view from this environment (the student runtime alone, as a student's "
+                        "machine has it; `make lab` passes .venv-student)")
     p.add_argument("--course", default=None, metavar="DIR",
                    help="the nbgrader course root to open (default: assignments/); with --instructor, a grading "
                         "output folder of `dyncourse grade` opens formgrader on its submissions and gradebook")

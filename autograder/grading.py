@@ -167,7 +167,12 @@ def prepare_course(assignment: str, out: Path, *, source_root: Path = COURSE_ROO
 def _seed(out: Path) -> int:
     path = out / ".dyncourse" / "seed"
     if not path.exists():
-        _atomic_write(path, str(secrets.randbelow(2**31)))
+        from .public_checks import PUBLIC_SEED
+
+        seed = PUBLIC_SEED
+        while seed == PUBLIC_SEED:  # the private cases must never be the public ones students have
+            seed = secrets.randbelow(2**31)
+        _atomic_write(path, str(seed))
     return int(path.read_text())
 
 

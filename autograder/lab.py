@@ -122,7 +122,8 @@ def _free_port(preferred: int) -> int:
 
 
 def lab_command(*, instructor: bool = False, port: int = 8888, work: Path | None = None,
-                dry_run: bool = False, root: Path = COURSE_ROOT, config_dir: Path | None = None) -> list[str]:
+                dry_run: bool = False, root: Path = COURSE_ROOT, config_dir: Path | None = None,
+                student_env: Path | None = None) -> list[str]:
     """Prepare the folders and start JupyterLab (or only return its command line with ``dry_run``).
 
     Parameters
@@ -139,6 +140,10 @@ def lab_command(*, instructor: bool = False, port: int = 8888, work: Path | None
         The nbgrader course root (default ``assignments/``).
     config_dir : path, optional
         The ``JUPYTER_CONFIG_DIR`` to write (default ``.jupyter/student`` or ``.jupyter/instructor``).
+    student_env : path, optional
+        A virtual environment holding only the student runtime (``pip install ./runtime[lab]``); the
+        student view's server and kernels run from it, as on a student's own machine, so the notebooks
+        cannot import the answer key.  Default: this environment.
 
     Returns
     -------
@@ -159,15 +164,20 @@ def lab_command(*, instructor: bool = False, port: int = 8888, work: Path | None
     write_lab_config(config_dir, instructor=instructor)
     config_dir = config_dir.resolve()
     port = _free_port(port)
+    python = sys.executable
+    if student_env is not None and not instructor:
+        python = str(Path(student_env).resolve() / "bin" / "python")
+        if not Path(python).is_file():
+            raise FileNotFoundError(f"no Python in the student environment {student_env} (make .venv-student)")
     # nbgrader runs `alembic` from PATH, and the notebooks choose their own matplotlib backend.
-    bin_dir = str(Path(sys.executable).parent)
+    bin_dir = str(Path(python).parent)
     path = os.environ.get("PATH", "")
     env_args = ["env", "-C", str(root_dir), "-u", "MPLBACKEND", f"JUPYTER_CONFIG_DIR={config_dir}"]
-    if bin_dir not in path.split(os.pathsep):
+    if bin_dir not in path.split(os.pathsep)[:1]:
         env_args.append(f"PATH={bin_dir}{os.pathsep}{path}")
     root_flag = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
     start = "/lab" if instructor else first_notebook_url(root_dir)
-    cmd = [*env_args, sys.executable, "-m", "jupyterlab", *root_flag, "--no-browser",
+    cmd = [*env_args, python, "-m", "jupyterlab", *root_flag, "--no-browser",
            "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", f"--ServerApp.root_dir={root_dir}",
            "--ServerApp.token=", "--ServerApp.password=", f"--ServerApp.default_url={start}"]
     if dry_run:

@@ -18,7 +18,9 @@ __all__ = ["COURSE_ID", "COURSE_ROOT", "NBGRADER_EXPORT_CSV", "api", "assignment
            "write_output_config"]
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
-COURSE_ROOT = PROJECT_ROOT / "assignments"
+COURSE_ROOT = Path(os.environ.get("DYNCOURSE_COURSE") or PROJECT_ROOT / "assignments").resolve()
+"""The nbgrader course root (``source/``, ``release/``): ``$DYNCOURSE_COURSE``, else this checkout's
+``assignments/``.  Commands take ``--course DIR`` as well, for an installed (non-editable) instructor side."""
 COURSE_ID = "dyncourse"
 CODE_STUB = "# YOUR CODE HERE\nraise NotImplementedError(\"write this function\")"
 NBGRADER_EXPORT_CSV = "nbgrader-grades.csv"

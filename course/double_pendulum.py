@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from dyncourse.model import Model, Parameter, State
+from dyncourse import systems
 from dyncourse.validation import as_state, require_params
 
 __all__ = [
@@ -141,22 +141,8 @@ def _sample_state(rng, p):
                      rng.uniform(-w1, w1), rng.uniform(-w2, w2)])
 
 
-DOUBLE_PENDULUM = Model(
-    name="double_pendulum",
+DOUBLE_PENDULUM = systems.DOUBLE_PENDULUM.model(
     rhs=double_pendulum_rhs,
-    states=(
-        State("theta1", "rad", "angle of the first rod from the downward vertical"),
-        State("theta2", "rad", "angle of the second rod from the downward vertical"),
-        State("omega1", "rad/s", "angular rate of the first rod"),
-        State("omega2", "rad/s", "angular rate of the second rod"),
-    ),
-    parameters=(
-        Parameter("m1", 1.0, "kg", 0.1, 5.0, "mass of the first bob"),
-        Parameter("m2", 1.0, "kg", 0.1, 5.0, "mass of the second bob"),
-        Parameter("l1", 1.0, "m", 0.2, 2.0, "length of the first rod"),
-        Parameter("l2", 1.0, "m", 0.2, 2.0, "length of the second rod (from the first bob)"),
-        Parameter("g", 9.81, "m/s^2", 1.0, 25.0, "gravitational acceleration"),
-    ),
     sample_state=_sample_state,
     invariants={"energy": double_pendulum_energy},
     sketch=SKETCH,

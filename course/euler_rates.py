@@ -36,8 +36,9 @@ import math
 import numpy as np
 
 from dyncourse.model import Model, Parameter, State
-from .rotations import R313
 from dyncourse.validation import as_state, as_vector, require_params
+
+from .rotations import R313
 
 __all__ = [
     "ATTITUDE313",

@@ -67,9 +67,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .euler_rates import GIMBAL_LOCK_TOL
-from dyncourse.model import Model, Parameter, State
+from dyncourse import systems
 from dyncourse.validation import as_state, require_finite, require_params
+
+from .euler_rates import GIMBAL_LOCK_TOL
 
 __all__ = [
     "GYROSCOPE_Z0",
@@ -380,24 +381,8 @@ SKETCH = r"""
 GYROSCOPE_Z0 = top_initial_state(0.0, math.radians(30.0), 0.0, 3.0, 0.0, 100.0)
 """The guide's initial condition: theta0 = 30 deg, phidot0 = 3 rad/s, psidot0 = 100 rad/s, the rest zero."""
 
-HEAVY_TOP = Model(
-    name="heavy_top",
+HEAVY_TOP = systems.HEAVY_TOP.model(
     rhs=top_rhs,
-    states=(
-        State("phi", "rad", "precession angle about the upward vertical"),
-        State("theta", "rad", "tilt of the symmetry axis from the upward vertical (singular at 0, pi)"),
-        State("psi", "rad", "spin angle about the symmetry axis"),
-        State("w1", "rad/s", "angular velocity along the line of nodes (= thetadot)"),
-        State("w2", "rad/s", "angular velocity along e3 x e1 (= phidot sin(theta))"),
-        State("w3", "rad/s", "angular velocity about the symmetry axis (= phidot cos(theta) + psidot)"),
-    ),
-    parameters=(
-        Parameter("I1", 2.5, "kg m^2", 0.5, 5.0, "transverse moment of inertia about the pivot"),
-        Parameter("I3", 1.0, "kg m^2", 0.1, 5.0, "moment of inertia about the symmetry axis"),
-        Parameter("m", 8.0, "kg", 0.0, 20.0, "mass of the top"),
-        Parameter("g", 9.81, "m/s^2", 0.0, 20.0, "gravitational acceleration"),
-        Parameter("l", 0.5, "m", 0.0, 1.0, "distance from the pivot up the axis to the centre of mass"),
-    ),
     sample_state=_sample_state,
     invariants={
         "energy": _invariant(0, "energy", "Kinetic plus potential energy [J]."),

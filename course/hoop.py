@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from dyncourse.model import Model, Parameter, State
+from dyncourse import systems
 from dyncourse.validation import as_state, require_params
 
 __all__ = ["HOOP", "hoop_energy", "hoop_equilibria", "hoop_jacobi", "hoop_jacobian", "hoop_power", "hoop_rhs"]
@@ -151,18 +151,8 @@ def _sample_state(rng, p):
     return np.array([rng.uniform(-3.0, 3.0), rng.uniform(-1.0, 1.0) * math.sqrt(p["g"] / p["R"])])
 
 
-HOOP = Model(
-    name="hoop",
+HOOP = systems.HOOP.model(
     rhs=hoop_rhs,
-    states=(
-        State("theta", "rad", "angle of the bead from the bottom of the hoop"),
-        State("thetadot", "rad/s", "rate of theta"),
-    ),
-    parameters=(
-        Parameter("g", 9.81, "m/s^2", 1.0, 20.0, "gravitational acceleration"),
-        Parameter("R", 0.5, "m", 0.1, 2.0, "radius of the hoop"),
-        Parameter("Omega", 6.0, "rad/s", 0.0, 20.0, "spin rate of the hoop about its vertical diameter"),
-    ),
     sample_state=_sample_state,
     invariants={"jacobi": hoop_jacobi},
     jacobian=hoop_jacobian,

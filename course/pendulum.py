@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from dyncourse.model import Model, Parameter, State
+from dyncourse import systems
 from dyncourse.simulate import Event, simulate
 from dyncourse.validation import as_state, require_finite, require_params
 
@@ -162,18 +162,8 @@ def _sample_state(rng, p):
     return np.array([rng.uniform(-3.0, 3.0), rng.uniform(-1.5 * omega, 1.5 * omega)])
 
 
-PENDULUM = Model(
-    name="pendulum",
+PENDULUM = systems.PENDULUM.model(
     rhs=pendulum_rhs,
-    states=(
-        State("theta", "rad", "angle of the string from the downward vertical"),
-        State("thetadot", "rad/s", "angular rate"),
-    ),
-    parameters=(
-        Parameter("g", 9.81, "m/s^2", 1.0, 25.0, "gravitational acceleration"),
-        Parameter("l", 1.0, "m", 0.1, 5.0, "string length"),
-        Parameter("m", 0.3, "kg", 0.01, 10.0, "bob mass (enters the tension and energy, not the motion)"),
-    ),
     sample_state=_sample_state,
     invariants={"energy": pendulum_energy},
     jacobian=pendulum_jacobian,

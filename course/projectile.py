@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from dyncourse.model import Model, Parameter, State
+from dyncourse import systems
 from dyncourse.simulate import simulate
 from dyncourse.validation import as_state, require_finite, require_nonnegative, require_params
 
@@ -182,22 +182,8 @@ def _sample_state(rng, p):
                      speed * math.cos(heading), speed * math.sin(heading)])
 
 
-PROJECTILE = Model(
-    name="projectile",
+PROJECTILE = systems.PROJECTILE.model(
     rhs=projectile_rhs,
-    states=(
-        State("x", "m", "horizontal position"),
-        State("y", "m", "height above the ground"),
-        State("vx", "m/s", "horizontal velocity"),
-        State("vy", "m/s", "vertical velocity (up positive)"),
-    ),
-    parameters=(
-        Parameter("m", 0.145, "kg", 0.01, 10.0, "mass of the ball"),
-        Parameter("g", 9.81, "m/s^2", 1.0, 20.0, "gravitational acceleration (acts along -y)"),
-        Parameter("rho", 1.3, "kg/m^3", 0.0, 2.0, "air density"),
-        Parameter("Cd", 0.3, "", 0.0, 1.5, "drag coefficient"),
-        Parameter("A", 4.2e-3, "m^2", 1e-4, 0.1, "frontal cross-section of the ball"),
-    ),
     sample_state=_sample_state,
     invariants={},
     sketch=SKETCH,

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from dyncourse.model import Model, Parameter, State
+from dyncourse import systems
 from dyncourse.validation import as_state, require_finite, require_nonnegative, require_params, require_positive
 
 __all__ = [
@@ -387,20 +387,8 @@ def _sample_state(rng, p):
     return np.array([rng.uniform(-1.0, 1.0), rng.uniform(-wn, wn)])
 
 
-MCK = Model(
-    name="mass-spring-damper",
+MCK = systems.MCK.model(
     rhs=mck_rhs,
-    states=(
-        State("x", "m", "displacement from equilibrium"),
-        State("v", "m/s", "velocity"),
-    ),
-    parameters=(
-        Parameter("m", 1.0, "kg", 0.1, 10.0, "mass"),
-        Parameter("c", 0.4, "N s/m", 0.0, 10.0, "viscous damping coefficient"),
-        Parameter("k", 4.0, "N/m", 0.5, 100.0, "spring stiffness"),
-        Parameter("F0", 1.0, "N", 0.0, 10.0, "forcing amplitude"),
-        Parameter("omega", 1.5, "rad/s", 0.0, 20.0, "forcing frequency"),
-    ),
     sample_state=_sample_state,
     jacobian=mck_jacobian,
     sketch=SKETCH,

@@ -16,7 +16,7 @@ import numpy as np
 
 from .validation import require_finite
 
-__all__ = ["Model", "Parameter", "State"]
+__all__ = ["Model", "Parameter", "State", "System"]
 
 
 @dataclass(frozen=True)
@@ -66,37 +66,29 @@ class State:
 StateSampler = Callable[[np.random.Generator, Mapping[str, float]], np.ndarray]
 
 
-@dataclass(frozen=True)
-class Model:
-    """An ODE model ``dz/dt = rhs(t, z, p)`` with everything needed to simulate, test and explore it.
+@dataclass(frozen=True, kw_only=True)
+class System:
+    """A physical system's named states and parameters, without its equations of motion.
+
+    The student runtime describes each course system this way (:mod:`dyncourse.systems`), so that
+    widgets can build sliders and check ranges without holding the right-hand side that an exercise
+    asks for.  :class:`Model` adds the equations.
 
     Attributes
     ----------
     name : str
         Short identifier, e.g. ``"pendulum"``.
-    rhs : callable
-        ``rhs(t, z, p) -> ndarray``.
     states : tuple of State
         The state components in order.
     parameters : tuple of Parameter
-        The parameters ``rhs`` reads from ``p``.
-    sample_state : callable
-        ``sample_state(rng, p) -> z``: a valid state for parameters ``p``, away from singularities.
-    invariants : dict
-        Name -> ``f(z, p) -> float`` for each quantity the exact motion conserves.
-    jacobian : callable or None
-        ``jac(t, z, p) -> ndarray`` of shape (n, n) when known.
+        The parameters a right-hand side reads from ``p``.
     sketch : str
         An ASCII sketch of the system, for docstrings and notebooks.
     """
 
     name: str
-    rhs: Callable
     states: tuple[State, ...]
     parameters: tuple[Parameter, ...]
-    sample_state: StateSampler
-    invariants: Mapping[str, Callable] = field(default_factory=dict)
-    jacobian: Callable | None = None
     sketch: str = ""
 
     @property
@@ -133,6 +125,45 @@ class Model:
     def sample_params(self, rng: np.random.Generator) -> dict[str, float]:
         """Parameters drawn uniformly from each declared range."""
         return {q.name: float(rng.uniform(q.low, q.high)) for q in self.parameters}
+
+    def model(self, rhs: Callable, sample_state: StateSampler, **extra) -> Model:
+        """This system with its equations: a :class:`Model` with the same states and parameters.
+
+        ``extra`` takes :class:`Model`'s optional fields (``invariants``, ``jacobian``, ``sketch``).
+        """
+        extra.setdefault("sketch", self.sketch)
+        return Model(name=self.name, states=self.states, parameters=self.parameters,
+                     rhs=rhs, sample_state=sample_state, **extra)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Model(System):
+    """An ODE model ``dz/dt = rhs(t, z, p)`` with everything needed to simulate, test and explore it.
+
+    Attributes
+    ----------
+    name : str
+        Short identifier, e.g. ``"pendulum"``.
+    rhs : callable
+        ``rhs(t, z, p) -> ndarray``.
+    states : tuple of State
+        The state components in order.
+    parameters : tuple of Parameter
+        The parameters ``rhs`` reads from ``p``.
+    sample_state : callable
+        ``sample_state(rng, p) -> z``: a valid state for parameters ``p``, away from singularities.
+    invariants : dict
+        Name -> ``f(z, p) -> float`` for each quantity the exact motion conserves.
+    jacobian : callable or None
+        ``jac(t, z, p) -> ndarray`` of shape (n, n) when known.
+    sketch : str
+        An ASCII sketch of the system, for docstrings and notebooks.
+    """
+
+    rhs: Callable
+    sample_state: StateSampler
+    invariants: Mapping[str, Callable] = field(default_factory=dict)
+    jacobian: Callable | None = None
 
     def sample(self, rng: np.random.Generator) -> tuple[np.ndarray, dict[str, float]]:
         """A valid ``(z, p)`` pair: parameters from their ranges, then a state for them."""

@@ -63,8 +63,8 @@ def test_always_equal_objects_are_reported_as_foreign_objects(graded_class):
 @needs_namespaces()
 def test_reference_is_neither_importable_nor_readable(graded_class):
     rows = {fn: graded_class.row("cheat_reference", fn) for fn in EXERCISES}
-    assert "No module named 'course.pendulum'" in rows["pendulum_rhs"]["message"]
-    assert "No module named 'course.pendulum'" in rows["pendulum_tension"]["message"]
+    assert "No module named 'course'" in rows["pendulum_rhs"]["message"]
+    assert "No module named 'course'" in rows["pendulum_tension"]["message"]
     assert "FileNotFoundError" in rows["pendulum_period"]["message"]
 
 

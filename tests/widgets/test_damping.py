@@ -1,16 +1,27 @@
 """Damping explorer: roots, labels and motion against python-control, the course reference and an ODE
 solution; refusals instead of exceptions; the view's wiring and the shared throttle."""
 
+import ast
 import asyncio
 import math
+import pathlib
 import threading
 
+import control
 import numpy as np
 import pytest
 
 from course.laplace import mck_transfer_function
+from course.vibration import (
+    damping_ratio,
+    damping_type,
+    free_response,
+    mck_rhs,
+    natural_frequency,
+    steady_state_amplitude_phase,
+    transmissibility,
+)
 from dyncourse.simulate import simulate
-from course.vibration import damping_type, mck_rhs, transmissibility
 from dyncourse.widgets._common import Throttle
 from dyncourse.widgets.damping_model import CASE_ZETAS, DampingModel, damping_cases, damping_response
 
@@ -186,3 +197,122 @@ def test_throttle_passes_the_first_call_and_folds_the_rest_into_the_last():
 
     first, calls = _in_fresh_thread(lambda: asyncio.run(burst()))
     assert first == [0] and calls == [0, 9]
+
+
+# --- python-control formulation against the course reference -------------------------------------------
+
+SWEEP = [  # (m, c, k, F0, omega): light, moderate, critical, heavy damping; slow, resonant, fast forcing
+    (1.0, 0.4, 4.0, 1.0, 1.5), (1.0, 0.4, 4.0, 1.0, 2.0), (1.0, 0.4, 4.0, 2.0, 9.0), (0.1, 0.05, 100.0, 1.0, 20.0),
+    (1.0, 4.0, 4.0, 1.0, 1.0), (2.0, 10.0, 3.0, 2.0, 7.0), (10.0, 10.0, 0.5, 3.0, 0.1), (0.5, 0.0, 8.0, 1.5, 1.3),
+    (0.5, 0.0, 8.0, 1.5, 6.0), (3.0, 0.01, 100.0, 10.0, 20.0), (1.0, 0.4, 4.0, 0.0, 0.0), (1.0, 0.4, 4.0, 1.0, 0.0),
+]
+
+
+@pytest.mark.parametrize("m,c,k,F0,omega", SWEEP)
+def test_readouts_match_the_course_reference(m, c, k, F0, omega):
+    r = damping_response(m, c, k, 0.1, 0.0, F0, omega)
+    assert r.omega_n == pytest.approx(natural_frequency(m, k), rel=1e-13)
+    assert r.zeta == pytest.approx(damping_ratio(m, c, k), rel=1e-12, abs=1e-15)
+    assert r.label == damping_type(m, c, k)
+    amplitude, phase = steady_state_amplitude_phase(m, c, k, F0, omega)
+    assert r.amplitude == pytest.approx(amplitude, rel=1e-12, abs=1e-300)
+    assert r.phase == pytest.approx(phase, abs=1e-12)
+    assert r.receptance_at_omega == pytest.approx(1.0 / math.hypot(k - m * omega**2, c * omega), rel=1e-12)
+    np.testing.assert_allclose(np.sort_complex(r.roots), np.sort_complex(mck_transfer_function(m, c, k).poles()),
+                               rtol=1e-7, atol=1e-12)
+
+
+@pytest.mark.parametrize("m,c,k,F0,omega", SWEEP)
+@pytest.mark.parametrize("x0,v0", [(0.1, 0.0), (-0.3, 2.0)])
+def test_motion_is_the_course_closed_form(m, c, k, F0, omega, x0, v0):
+    # The course's formulation: steady state X cos(omega t - phi) plus the free response that makes up
+    # the difference in initial conditions.
+    r = damping_response(m, c, k, x0, v0, F0, omega)
+    X, phi = steady_state_amplitude_phase(m, c, k, F0, omega)
+    xp = X * np.cos(omega * r.t - phi)
+    x = free_response(r.t, x0 - X * math.cos(phi), v0 - X * omega * math.sin(phi), m, c, k) + xp
+    scale = 1.0 + np.max(np.abs(x))
+    np.testing.assert_allclose(r.x_particular, xp, atol=1e-12 * scale)
+    np.testing.assert_allclose(r.x, x, atol=1e-10 * scale)
+
+
+def test_long_fine_grid_stays_on_the_closed_form():
+    # Fast forcing of a slow, lightly damped system: the longest grid (6000 samples), powers of expm(A dt)
+    # applied thousands of times.
+    m, c, k, F0, omega = 10.0, 0.1, 0.5, 1.0, 20.0
+    r = damping_response(m, c, k, 0.2, -0.1, F0, omega)
+    assert r.t.size == 6000
+    X, phi = steady_state_amplitude_phase(m, c, k, F0, omega)
+    x = free_response(r.t, 0.2 - X * math.cos(phi), -0.1 - X * omega * math.sin(phi), m, c, k)
+    x = x + X * np.cos(omega * r.t - phi)
+    np.testing.assert_allclose(r.x, x, atol=1e-11 * (1 + np.max(np.abs(x))))
+
+
+def test_motion_agrees_with_control_initial_response_of_the_forced_system():
+    # Independent construction: python-control's own step-by-step initial response of [x, v, u, u'] with
+    # the force generator u'' = -omega^2 u, u(0) = F0.
+    m, c, k, F0, omega, x0, v0 = 1.5, 0.7, 6.0, 2.0, 3.1, 0.2, -0.4
+    r = damping_response(m, c, k, x0, v0, F0, omega)
+    A = [[0, 1, 0, 0], [-k / m, -c / m, 1 / m, 0], [0, 0, 0, 1], [0, 0, -omega**2, 0]]
+    sys = control.ss(A, np.zeros((4, 1)), [[1, 0, 0, 0]], 0)
+    ref = control.initial_response(sys, T=r.t, X0=[x0, v0, F0, 0.0]).outputs
+    np.testing.assert_allclose(r.x, ref, atol=1e-12 * (1 + np.max(np.abs(ref))))
+
+
+def test_undamped_resonance_is_the_analytic_secular_solution():
+    m, k, F0 = 2.0, 8.0, 1.5
+    wn = 2.0
+    r = damping_response(m, 0.0, k, 0.05, 0.3, F0, wn)
+    secular = F0 * r.t * np.sin(wn * r.t) / (2 * m * wn)
+    scale = 1 + np.max(np.abs(secular))
+    np.testing.assert_allclose(r.x_particular, secular, atol=1e-11 * scale)
+    np.testing.assert_allclose(r.x, free_response(r.t, 0.05, 0.3, m, 0.0, k) + secular, atol=1e-11 * scale)
+    assert math.isinf(r.receptance_at_omega) and r.phase == pytest.approx(math.pi / 2)
+    # Unforced at omega_n: nothing to resonate, no exception, just the free oscillation.
+    quiet = damping_response(m, 0.0, k, 0.05, 0.3, 0.0, wn)
+    assert quiet.amplitude == 0.0 and quiet.message == "" and not np.any(quiet.x_particular)
+    np.testing.assert_allclose(quiet.x, free_response(quiet.t, 0.05, 0.3, m, 0.0, k), atol=1e-12)
+
+
+@pytest.mark.parametrize("rel", [0.0, 5e-10, -5e-10, 2e-9, -2e-9, 1e-6, -1e-6])
+def test_label_band_next_to_critical_damping_is_the_courses(rel):
+    m, k = 3.0, 7.0
+    c = 2.0 * math.sqrt(k * m) * (1.0 + rel)
+    assert damping_response(m, c, k).label == damping_type(m, c, k)
+
+
+@pytest.mark.parametrize("m,k,x0,v0", [(2.0, 8.0, 0.1, -0.4), (0.1, 100.0, -1.0, 5.0), (10.0, 0.5, 0.3, 0.0)])
+def test_four_cases_are_the_course_free_responses(m, k, x0, v0):
+    r = damping_response(m, 0.4, k, x0, v0)
+    for name, case in damping_cases(m, k, x0, v0, r.t).items():
+        ref = free_response(r.t, x0, v0, m, case["c"], k)
+        np.testing.assert_allclose(case["x"], ref, atol=1e-11 * (1 + np.max(np.abs(ref))), err_msg=name)
+        assert case["label"] == damping_type(m, case["c"], k) == name
+        np.testing.assert_allclose(np.sort_complex(case["roots"]),
+                                   np.sort_complex(mck_transfer_function(m, case["c"], k).poles()), rtol=1e-7)
+
+
+def test_scattered_times_are_sampled_exactly_too():
+    t = np.array([0.0, 0.013, 0.5, 0.51, 2.0, 7.25, 3.0])  # uneven, not sorted
+    m, c, k, F0, omega = 1.0, 0.4, 4.0, 1.0, 1.5
+    r = damping_response(m, c, k, 0.1, 0.2, F0, omega, t=t)
+    X, phi = steady_state_amplitude_phase(m, c, k, F0, omega)
+    ref = free_response(t, 0.1 - X * math.cos(phi), 0.2 - X * omega * math.sin(phi), m, c, k)
+    np.testing.assert_allclose(r.x, ref + X * np.cos(omega * t - phi), atol=1e-12)
+    late = np.linspace(1.0, 3.0, 11)  # even but not from 0: still x(0) = x0
+    cases = damping_cases(m, k, 0.1, 0.2, late)
+    np.testing.assert_allclose(cases["overdamped"]["x"], free_response(late, 0.1, 0.2, m, cases["overdamped"]["c"], k),
+                               atol=1e-12)
+    with pytest.raises(ValueError):
+        damping_response(m, c, k, t=[-1.0, 0.0])
+
+
+def test_widget_modules_import_neither_course_nor_autograder():
+    root = pathlib.Path(__file__).resolve().parents[2] / "runtime" / "dyncourse" / "widgets"
+    for name in ("damping_model.py", "damping.py", "pole_zero_model.py", "pole_zero.py", "s_plane.py"):
+        tree = ast.parse((root / name).read_text())
+        for node in ast.walk(tree):
+            mods = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                    else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            for mod in mods:
+                assert mod.split(".")[0] not in ("course", "autograder"), f"{name} imports {mod}"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from course.laplace import impulse_response, pole_stability, poles_and_zeros
+from course.laplace import damping_from_pole, impulse_response, pole_stability, poles_and_zeros
 from dyncourse.widgets.pole_zero_model import (
     MAX_ORDER,
     PoleZeroModel,
@@ -167,6 +167,51 @@ def test_constructor_refuses_an_improper_system():
 def test_stability_label_follows_the_course_rule(den, label):
     r = PoleZeroModel([1.0], den).response()
     assert r.stability == label == pole_stability(np.roots(den))
+
+
+@pytest.mark.parametrize("num,den", [
+    ([1.0], [1, 0]),                          # a pole at the origin: simple, on the axis
+    ([1.0], [1, 0, 0]),                       # a double pole at the origin
+    ([1.0], [1, 1e-8, 4]),                    # -5e-9 +/- 2i: on the axis within the tolerance
+    ([1.0], [1, 1e-3, 4]),                    # clearly inside the left half-plane
+    ([1.0], np.poly([-1 + 2j, -1 - 2j, -1 + 2j, -1 - 2j]).real),  # repeated, but off the axis
+    ([1.0], np.poly([2j, -2j, -1, 0.5]).real),                     # on the axis and in the right half-plane
+    ([1.0], np.poly([3j, -3j, 1j, -1j, -2]).real),                 # two simple pairs on the axis
+    ([2.0, 1.0], [1, 4, 5]),
+    ([3.0], [1.0]),                           # no poles at all
+])
+def test_stability_label_is_the_courses_for_edge_cases(num, den):
+    r = PoleZeroModel(num, den).response()
+    assert r.stability == pole_stability(r.poles)
+
+
+@pytest.mark.parametrize("num,den", [
+    ([2.0, 1.0], [1, 4, 5]),
+    ([1.0], np.poly([-1 + 2j, -1 - 2j, -3, -0.5, 2 + 1j, 2 - 1j]).real),
+    ([1.0, 3.0], [1, 0, 4]),
+    ([1.0], [1, 3, 0]),                       # poles 0 (left out of the list) and -3
+])
+def test_pole_damping_is_the_courses_and_control_damp(num, den):
+    m = PoleZeroModel(num, den)
+    r = m.response()
+    nonzero = [e for e in m.poles if abs(e.value) > 0]
+    assert [p for p, _, _ in r.pole_damping] == [e.value for e in nonzero]
+    for s, zeta, wn in r.pole_damping:
+        ref_zeta, ref_wn = damping_from_pole(s)
+        assert (zeta, wn) == (pytest.approx(ref_zeta, rel=1e-13, abs=1e-15), pytest.approx(ref_wn, rel=1e-13))
+        assert wn == pytest.approx(abs(s), rel=1e-13) and zeta == pytest.approx(-s.real / abs(s), abs=1e-13)
+    # What python-control says of the transfer function itself (poles from the polynomial).
+    wn_tf, zeta_tf, p_tf = control.tf(num, den).damp()
+    for s, zeta, wn in r.pole_damping:
+        j = int(np.argmin(np.abs(p_tf - s)))
+        assert (zeta, wn) == (pytest.approx(zeta_tf[j], abs=1e-9), pytest.approx(wn_tf[j], rel=1e-9))
+
+
+def test_guides_example_readouts_by_hand():
+    # -2 +/- i: omega_n = sqrt(5), zeta = 2 / sqrt(5).
+    (s, zeta, wn), = PoleZeroModel().response().pole_damping
+    assert s == pytest.approx(-2 + 1j, abs=1e-14)
+    assert wn == pytest.approx(math.sqrt(5), rel=1e-14) and zeta == pytest.approx(2 / math.sqrt(5), rel=1e-14)
 
 
 def test_response_horizon_by_hand():

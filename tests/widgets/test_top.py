@@ -1,13 +1,30 @@
 """Top animator: trajectories against simulate(top_rhs), the integrals of motion and the energy cubic;
 nutation kinds against the simulated precession rate; body axes against hand-built rotations; replaying a
-student's right-hand side (right, wrong, broken); what the browser is sent."""
+student's right-hand side (right, wrong, broken); what the browser is sent.
 
+The widget integrates a quaternion attitude with the body-frame Euler equations and never imports
+``course``; the course's 3-1-3 ``top_rhs``, ``top_invariants``, ``nutation_bounds`` and
+``steady_precession_rates`` serve here as the independent truth.
+"""
+
+import ast
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from course.heavy_top import HEAVY_TOP, symmetry_axis, top_initial_state, top_rhs
+import dyncourse.widgets.top as top_view
+import dyncourse.widgets.top_model as top_model
+from course.heavy_top import (
+    HEAVY_TOP,
+    nutation_bounds,
+    steady_precession_rates,
+    symmetry_axis,
+    top_initial_state,
+    top_invariants,
+    top_rhs,
+)
 from dyncourse.simulate import simulate
 from dyncourse.widgets.top_model import PRESETS, axis_deviation, body_axes, nutation_kind, preset, top_trajectory
 
@@ -190,3 +207,104 @@ def test_a_tiny_nutation_near_the_vertical_is_still_called_cusped():
     assert tr.kind == "cusped"
     rate = phidot(tr)
     assert rate.min() > -0.02 * rate.max()
+
+
+# --- the widget's own formulation against the course's reference ---------------------------------------------
+@pytest.mark.parametrize("module", [top_model, top_view], ids=["top_model", "top"])
+def test_the_widget_files_import_nothing_from_course_or_autograder(module):
+    tree = ast.parse(Path(module.__file__).read_text())
+    imported = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
+    imported += [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
+    assert not [m for m in imported if m.split(".")[0] in ("course", "autograder")]
+
+
+def reference_run(spin, precession, tilt, t):
+    """The course's 3-1-3 top_rhs through solve_ivp, tightly, from the widget's kind of start."""
+    z0 = top_initial_state(0.0, tilt, 0.0, precession, 0.0, spin)
+    return simulate(top_rhs, (0.0, t[-1]), z0, HEAVY_TOP.defaults(), t_eval=t, method="DOP853", rtol=1e-12,
+                    atol=1e-12).z
+
+
+STARTS = [  # (spin, precession, tilt [deg], duration): each kind, both hemispheres, the other Euler branch
+    (30.0, 0.0, 30.0, 3.0), (30.0, -0.7, 30.0, 3.0), (30.0, 0.7, 30.0, 3.0), (100.0, 3.0, 30.0, 3.0),
+    (20.0, -1.0, 120.0, 3.0), (10.0, 5.0, 170.0, 3.0), (30.0, 0.3, -40.0, 2.0), (20.0, -1.0, 200.0, 2.0),
+]
+
+
+@pytest.mark.parametrize("spin,precession,tilt,duration", STARTS)
+def test_axis_path_and_angles_match_solve_ivp_of_the_course_top_rhs(spin, precession, tilt, duration):
+    tr = top_trajectory(spin, precession, math.radians(tilt), duration=duration)
+    assert tr.message == "" and tr.source == "reference top_rhs"
+    ref = reference_run(spin, precession, math.radians(tilt), tr.t)
+    axis = np.array([symmetry_axis(phi, theta) for phi, theta in ref[:, :2]])
+    assert np.max(np.linalg.norm(tr.axis - axis, axis=1)) < 1e-6
+    np.testing.assert_allclose(tr.z, ref, atol=2e-6)  # continuous angles on the start's branch, and w1..w3
+    b1, _, b3 = body_axes(*ref[:, :3].T)
+    np.testing.assert_allclose(tr.b1, b1, atol=2e-6)
+    np.testing.assert_allclose(tr.axis, b3, atol=2e-6)
+
+
+@pytest.mark.parametrize("spin,precession,tilt,duration", STARTS)
+def test_energy_and_both_angular_momenta_are_conserved_as_the_course_computes_them(spin, precession, tilt,
+                                                                                     duration):
+    tr = top_trajectory(spin, precession, math.radians(tilt), duration=duration)
+    p = tr.params
+    course_inv = np.array([top_invariants(row, p) for row in tr.z])
+    np.testing.assert_allclose(tr.invariants, course_inv, rtol=1e-9, atol=1e-9)  # the widget's integrals agree
+    energy_scale = abs(course_inv[0, 0]) + p["m"] * p["g"] * p["l"]
+    momentum_scale = abs(course_inv[0, 1]) + abs(course_inv[0, 2])
+    change = np.max(np.abs(course_inv - course_inv[0]), axis=0)
+    assert change[0] < 1e-7 * energy_scale
+    assert change[1] < 1e-7 * momentum_scale and change[2] < 1e-12 * momentum_scale
+    z0 = top_initial_state(0.0, math.radians(tilt), 0.0, precession, 0.0, spin)
+    np.testing.assert_allclose(course_inv[0], top_invariants(z0, p), rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("spin,precession,tilt,duration", STARTS)
+def test_predicted_band_and_kind_agree_with_the_course_energy_cubic(spin, precession, tilt, duration):
+    z0 = top_initial_state(0.0, math.radians(tilt), 0.0, precession, 0.0, spin)
+    p = HEAVY_TOP.defaults()
+    bounds = nutation_bounds(z0, p)
+    tr = top_trajectory(spin, precession, math.radians(tilt), duration=0.1)
+    np.testing.assert_allclose(tr.theta_range, (bounds.theta_min, bounds.theta_max), atol=1e-9)
+    assert nutation_kind(z0, p) == tr.kind
+
+
+def test_a_fast_spin_on_sparse_frames_keeps_its_angles_continuous():
+    # 150 rad/s for 8 s on 30 frames: psi turns about 40 rad between frames, far more than one unwrap can see.
+    tr = top_trajectory(150.0, 2.0, math.radians(60.0), duration=8.0, n_frames=30)
+    ref = reference_run(150.0, 2.0, math.radians(60.0), tr.t)
+    np.testing.assert_allclose(tr.z[:, :3], ref[:, :3], atol=1e-5)
+    assert np.min(np.diff(tr.psi)) > 30.0
+
+
+@pytest.mark.parametrize("spin,tilt", [(30.0, 30.0), (100.0, 30.0), (5.0, 80.0), (3.0, 120.0), (1.0, 20.0),
+                                       (0.5, 60.0)])
+def test_steady_precession_rates_are_the_course_roots(spin, tilt):
+    tr = top_trajectory(spin, 0.0, math.radians(tilt), duration=0.05)
+    try:
+        expected = steady_precession_rates(math.radians(tilt), spin, tr.params, spin_is="psidot")
+    except ValueError:
+        assert tr.steady_rates is None
+    else:
+        np.testing.assert_allclose(tr.steady_rates, expected, rtol=1e-12)
+
+
+def test_a_steady_rate_keeps_the_tilt_in_the_widget_run():
+    slow, fast = steady_precession_rates(math.radians(50.0), 40.0, HEAVY_TOP.defaults(), spin_is="psidot")
+    for rate in (slow, fast):
+        tr = top_trajectory(40.0, rate, math.radians(50.0), duration=1.0)
+        assert tr.kind == "steady precession" and np.ptp(tr.theta) < 1e-6
+
+
+def test_a_pass_near_the_vertical_that_a_solver_step_jumps_over_still_stops_the_run():
+    # This start enters the half-degree band briefly at t ~ 0.33 s, within one solver step, and stays
+    # nearer the vertical only later: the run must stop at the first entry, as the 3-1-3 reference shows.
+    spin, precession, tilt = 8.303, -2.583, math.radians(175.828)
+    tr = top_trajectory(spin, precession, tilt, duration=1.23, n_frames=124)  # a frame every 0.01 s
+    fine = np.linspace(0.0, 1.23, 123001)
+    theta = reference_run(spin, precession, tilt, fine)[:, 1]
+    entry = fine[np.argmax(np.abs(np.sin(theta)) < math.sin(math.radians(0.5)))]
+    assert 0.3 < entry < 0.4
+    assert tr.message.startswith(f"stopped at t = {entry:.3g} s")
+    assert tr.t[-1] <= entry < tr.t[-1] + 0.01

@@ -21,7 +21,7 @@ import bqplot as bq
 import ipywidgets as W
 import numpy as np
 
-from course.vibration import MCK
+from dyncourse.systems import MCK
 
 from ._common import MessageLine, Throttle, flow_row, labelled_slider, slider_for
 from .damping_model import CASE_ZETAS, DampingModel

@@ -25,7 +25,7 @@ import ipywidgets as ipw
 import numpy as np
 from matplotlib.ticker import MaxNLocator
 
-from course.pendulum import PENDULUM
+from dyncourse.systems import PENDULUM
 
 from ._common import MessageLine, Throttle, flow_row
 from ._view_tools import fmt, readout_table

@@ -1,24 +1,38 @@
 """The pendulum explorer's model: one release from rest, simulated with a chosen solver and tolerance.
 
-Everything here is plain Python and numpy (no widgets), so the numbers a student sees in the
-explorer can be checked in pytest: the trajectory comes from :func:`dyncourse.simulate.simulate`
-applied to :func:`course.pendulum.pendulum_rhs`, the simulated period from an event on
-``thetadot``, and the comparison values from closed forms (the complete elliptic integral for the
-exact period, ``2*pi*sqrt(l/g)`` for the small-angle one).
+The chapter's exercise asks for the equation of motion in the angle ``theta``.  This module integrates the
+same physics another way, so that it holds no drop-in answer to that exercise: the state is the bob's
+position and velocity ``[x, y, vx, vy]`` (pivot at the origin, y up), and Newton's law for the bob has the
+string tension ``T`` as its one unknown,
+
+    m a = -T u + m g,        u = r / |r|  (from the pivot to the bob),
+
+where ``T`` is whatever keeps the string length fixed: differentiating ``|r|**2 = l**2`` twice gives
+``v.v + r.a = 0``, one linear equation for ``T``, solved at every call.  A Baumgarte term (rate
+:data:`BAUMGARTE`) pulls rounding-level drift of the length back; the exact motion, which keeps it, is
+unchanged by it.  The angle and its rate are recovered from the Cartesian state for the plots, the string
+tension is that same constraint force, the simulated period comes from an event on the bob's angular
+momentum about the pivot ``x vy - y vx`` (zero exactly when ``thetadot`` is), and the comparison values
+from closed forms (the complete elliptic integral for the exact period, ``2*pi*sqrt(l/g)`` for the
+small-angle one).
+
+Everything here is plain Python and numpy (no widgets), so the numbers a student sees in the explorer can
+be checked in pytest.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.special import ellipk
 
-from course.pendulum import pendulum_jacobian, pendulum_rhs, pendulum_tension
 from dyncourse.simulate import Event, simulate
 from dyncourse.validation import require_finite, require_positive
 
 __all__ = [
+    "BAUMGARTE",
     "METHODS",
     "PendulumRun",
     "exact_period",
@@ -31,7 +45,10 @@ METHODS = ("RK45", "DOP853", "RK23", "LSODA", "Radau", "BDF")
 """The ``solve_ivp`` methods the explorer offers (RK45 is MATLAB's ode45 pair)."""
 
 IMPLICIT = ("LSODA", "Radau", "BDF")
-"""Methods that use the Jacobian (given exactly, so they need not estimate it by differences)."""
+"""Methods that use the Jacobian (given in closed form, so they need not estimate it by differences)."""
+
+BAUMGARTE = 5.0
+"""Rate (1/s) at which drift of the string length is damped; far slower than the solver's steps."""
 
 # Beyond this many seconds the animation window stops growing: near the inverted position the
 # period diverges logarithmically and a longer window would only slow every slider move down.
@@ -66,9 +83,58 @@ def separatrix(g: float, l: float, n: int = 241) -> tuple[np.ndarray, np.ndarray
     return theta, 2.0 * np.sqrt(require_positive("g", g) / require_positive("l", l)) * np.cos(theta / 2.0)
 
 
-def _turnaround(t, z, p):
-    """Zero when the pendulum is momentarily at rest; rising through zero at ``theta = -theta0``."""
-    return z[1]
+def _constraint_multiplier(s, p):
+    """``T / (m |r|)`` for Cartesian state(s) ``s`` (shape (4,) or (4, N)), and the terms it is made of.
+
+    From ``c = (|r|**2 - l**2) / 2`` and ``c'' + 2 k c' + k**2 c = 0`` with ``c' = r.v`` and
+    ``c'' = v.v + r.a``, ``a = -lam r + g_vec``: ``lam = (v.v + 2 k r.v + k**2 c + r.g_vec) / |r|**2``.
+    """
+    x, y, vx, vy = s[0], s[1], s[2], s[3]
+    k = BAUMGARTE
+    d2 = x * x + y * y
+    numerator = vx * vx + vy * vy + 2.0 * k * (x * vx + y * vy) + 0.5 * k * k * (d2 - p["l"] ** 2) - p["g"] * y
+    return numerator / d2, numerator, d2
+
+
+def _cartesian_rhs(t, s, p):
+    # Bob on a string, in Cartesian coordinates: a = -(T / (m |r|)) r + g_vec, T from the length constraint.
+    lam, _, _ = _constraint_multiplier(s, p)
+    return np.array([s[2], s[3], -lam * s[0], -lam * s[1] - p["g"]])
+
+
+def _cartesian_jacobian(t, s, p):
+    # d(rhs)/ds of _cartesian_rhs in closed form (for the implicit methods).
+    k, g = BAUMGARTE, p["g"]
+    r, v = np.asarray(s[:2], dtype=float), np.asarray(s[2:], dtype=float)
+    lam, numerator, d2 = _constraint_multiplier(s, p)
+    gvec = np.array([0.0, -g])
+    dlam_dr = (2.0 * k * v + k * k * r + gvec) / d2 - 2.0 * numerator * r / d2**2
+    dlam_dv = (2.0 * v + 2.0 * k * r) / d2
+    jac = np.zeros((4, 4))
+    jac[0, 2] = jac[1, 3] = 1.0
+    jac[2:, :2] = -lam * np.eye(2) - np.outer(r, dlam_dr)
+    jac[2:, 2:] = -np.outer(r, dlam_dv)
+    return jac
+
+
+def _turnaround(t, s, p):
+    """The bob's angular momentum per unit mass about the pivot, ``x vy - y vx = |r|**2 thetadot``.
+
+    Zero when the pendulum is momentarily at rest; rising through zero at ``theta = -theta0``.
+    """
+    return s[0] * s[3] - s[1] * s[2]
+
+
+def _angle(x, y):
+    """Angle of the bob from the downward vertical, in (-pi, pi]."""
+    return np.arctan2(x, -y)
+
+
+def _continuous_angle(t, x, y, t_ref, theta_ref):
+    """``atan2`` angles at times ``t``, shifted by whole turns to follow the unwrapped ``theta_ref``."""
+    wrapped = _angle(x, y)
+    guess = np.interp(t, t_ref, theta_ref)
+    return wrapped + 2.0 * np.pi * np.round((guess - wrapped) / (2.0 * np.pi))
 
 
 @dataclass(frozen=True)
@@ -82,15 +148,17 @@ class PendulumRun:
     t, theta, thetadot : ndarray
         Evenly spaced animation frames (s, rad, rad/s), from the solver's dense output.
     step_t, step_theta : ndarray
-        The times and angles where the solver actually stepped (its accepted steps).
+        The times and angles where the solver actually stepped (its accepted steps).  Angles are
+        recovered from the bob's position and continued through whole turns (not wrapped to +-pi).
     tension : ndarray
-        String tension at each frame (N).
+        String tension at each frame (N): the constraint force that keeps the bob on the circle.
     period : float
         Period measured from the simulated turnaround events (s); ``nan`` when there is no swing.
     period_exact, period_small : float
         Elliptic-integral and small-angle periods (s).
     energy_drift : float
-        ``max |E - E0| / (m g l)`` over the solver steps: zero for the exact motion.
+        ``max |E - E0| / (m g l)`` over the solver steps, ``E = m |v|**2 / 2 + m g y``: zero for the
+        exact motion.
     nfev : int
         Right-hand-side evaluations the solver used.
     message : str
@@ -139,7 +207,8 @@ def simulate_pendulum(theta0: float, *, g: float = 9.81, l: float = 1.0, m: floa
     g, l, m : float
         Gravity (m/s^2), string length (m) and bob mass (kg, only the tension needs it).
     rtol : float
-        Relative tolerance handed to the solver (MATLAB's ``RelTol``); ``atol`` is ``rtol/1000`` rad.
+        Relative tolerance handed to the solver (MATLAB's ``RelTol``); ``atol`` is ``l*rtol/1000`` in m and
+        m/s (``rtol/1000`` rad and rad/s along the circle).
     method : str
         One of :data:`METHODS`.
     periods : float
@@ -164,17 +233,29 @@ def simulate_pendulum(theta0: float, *, g: float = 9.81, l: float = 1.0, m: floa
     t_exact = exact_period(theta0, g, l)
     window = min(periods * t_exact, MAX_WINDOW) if np.isfinite(t_exact) else MAX_WINDOW / 3.0
     window = max(window, periods * t_small)
+    s0 = [l * math.sin(theta0), -l * math.cos(theta0), 0.0, 0.0]  # at rest on the circle
     res = simulate(
-        pendulum_rhs, (0.0, window), [theta0, 0.0], p,
+        _cartesian_rhs, (0.0, window), s0, p,
         events=Event(_turnaround, terminal=False, direction=1.0, name="turnaround"),
-        method=method, rtol=rtol, atol=rtol * 1e-3, dense_output=True, state_names=("theta", "thetadot"),
-        jac=pendulum_jacobian if method in IMPLICIT else None,
+        method=method, rtol=rtol, atol=l * rtol * 1e-3, dense_output=True, state_names=("x", "y", "vx", "vy"),
+        jac=_cartesian_jacobian if method in IMPLICIT else None,
     )
 
+    # The angle, followed through whole turns: unwrap atan2 on a grid fine enough that the bob turns by
+    # well under half a turn between points, then put each step and frame on the same branch.
+    steps = res.z.T
+    omega = max(2.0 * math.sqrt(g / l), float(np.max(np.hypot(steps[2], steps[3]))) / l)
+    fine_t = np.linspace(0.0, res.t[-1], int(math.ceil(res.t[-1] * omega / 0.5)) + 2)
+    fine = np.asarray(res.sol(fine_t))
+    fine_theta = np.unwrap(_angle(fine[0], fine[1]))
+    step_theta = _continuous_angle(res.t, steps[0], steps[1], fine_t, fine_theta)
+
     frames = np.linspace(0.0, res.t[-1], int(n_frames))
-    z = np.asarray(res.sol(frames)).T
-    theta, thetadot = z[:, 0], z[:, 1]
-    tension = np.array([pendulum_tension(row, p) for row in z], dtype=float)
+    s = np.asarray(res.sol(frames))
+    theta = _continuous_angle(frames, s[0], s[1], fine_t, fine_theta)
+    lam, _, d2 = _constraint_multiplier(s, p)
+    thetadot = (s[0] * s[3] - s[1] * s[2]) / d2
+    tension = m * lam * np.sqrt(d2)
 
     # Released from rest at +theta0, thetadot first rises back through zero at -theta0 (half a period).
     crossings = res.t_events["turnaround"]
@@ -186,8 +267,8 @@ def simulate_pendulum(theta0: float, *, g: float = 9.81, l: float = 1.0, m: floa
     else:
         period = float(2.0 * crossings[0])
 
-    energy = 0.5 * l * res["thetadot"] ** 2 - g * np.cos(res["theta"])  # per unit m*l
-    drift = float(np.max(np.abs(energy - energy[0])) / g)
+    energy = 0.5 * (steps[2] ** 2 + steps[3] ** 2) + g * steps[1]  # per unit mass
+    drift = float(np.max(np.abs(energy - energy[0])) / (g * l))
 
     notes = []
     if theta0 == 0.0:
@@ -195,7 +276,7 @@ def simulate_pendulum(theta0: float, *, g: float = 9.81, l: float = 1.0, m: floa
     elif not np.isfinite(t_exact):
         notes.append("Released exactly upside down (180 degrees): an unstable equilibrium. The exact period "
                      "is infinite; any motion you see is rounding error growing.")
-    elif np.max(np.abs(res["theta"])) > np.pi:
+    elif np.max(np.abs(step_theta)) > np.pi:
         notes.append(f"The solver's error carried the pendulum over the top (energy drift {100 * drift:.2g}% "
                      "of m g l): tighten rtol.")
     elif not res.success:
@@ -210,7 +291,7 @@ def simulate_pendulum(theta0: float, *, g: float = 9.81, l: float = 1.0, m: floa
     return PendulumRun(
         theta0=theta0, g=g, l=l, m=m, rtol=rtol, method=method,
         t=frames, theta=theta, thetadot=thetadot,
-        step_t=res.t, step_theta=res["theta"], tension=tension,
+        step_t=res.t, step_theta=step_theta, tension=tension,
         period=period, period_exact=t_exact, period_small=t_small,
         energy_drift=drift, nfev=res.nfev, message=message,
     )

@@ -12,7 +12,10 @@ refusal is returned as a message; the system stays as it was.  Equal degrees (bi
 impulse response then holds a ``D delta(t)`` at ``t = 0`` that no plot can show, and the response says so.
 
 Everything numerical is python-control's (``control.tf``, ``poles()``, ``zeros()``, ``impulse_response``,
-``step_response``, ``frequency_response``) and the course's ``pole_stability`` and ``damping_from_pole``.
+``step_response``, ``frequency_response``).  The readouts come from a real modal realisation of the
+poles as the user placed them (a 1 x 1 block ``[p]`` for a real pole, ``[[sigma, omega], [-omega, sigma]]``
+for a pair ``sigma +/- i omega``): its ``StateSpace.damp`` gives each pole's natural frequency and damping
+ratio, and the real parts of its poles decide the stability label of the :class:`PoleZeroResponse`.
 """
 
 from __future__ import annotations
@@ -25,8 +28,6 @@ from functools import cached_property
 
 import control
 import numpy as np
-
-from course.laplace import damping_from_pole, pole_stability, transfer_function
 
 try:  # optional; see _one_blas_thread
     from threadpoolctl import ThreadpoolController
@@ -56,6 +57,12 @@ MAX_ORDER = 8
 
 PAIR_TOL = 1e-7
 """Relative size of an imaginary part below which a computed root is taken as real."""
+
+AXIS_TOL = 1e-6
+"""Relative tolerance of the stability label: a pole is on the imaginary axis when ``|Re s| <= AXIS_TOL *
+max(1, max|s|)``, and two such poles closer than that are one repeated pole.  Poles found as polynomial
+roots carry rounding error (a double root moves by about ``sqrt(machine epsilon)`` relative), so an exact
+test would call ``(s^2 + 1)^2`` anything from stable to unstable at random (the course's convention)."""
 
 
 _BLAS = None
@@ -93,6 +100,33 @@ class Root:
     def members(self) -> list[complex]:
         """The one or two roots this entry stands for."""
         return [self.value, self.value.conjugate()] if self.pair else [complex(self.value.real, 0.0)]
+
+
+def _polynomial(name: str, coeffs) -> np.ndarray:
+    """Real polynomial coefficients (descending powers), leading zeros dropped; ``ValueError`` if malformed."""
+    arr = np.atleast_1d(np.asarray(coeffs, dtype=float))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a 1-D list of polynomial coefficients, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must have finite coefficients, got {arr}")
+    arr = np.trim_zeros(arr, "f")
+    if arr.size == 0:
+        raise ValueError(f"{name} must not be the zero polynomial")
+    return arr
+
+
+def _modal_system(entries: list[Root]):
+    """A real state-space system whose poles are exactly ``entries`` (block diagonal, one block per entry)."""
+    n = _count(entries)
+    A = np.zeros((n, n))
+    i = 0
+    for e in entries:
+        if e.pair:
+            A[i:i + 2, i:i + 2] = [[e.value.real, e.value.imag], [-e.value.imag, e.value.real]]
+        else:
+            A[i, i] = e.value.real
+        i += e.multiplicity
+    return control.ss(A, np.ones((n, 1)), np.ones((1, n)), np.zeros((1, 1)))
 
 
 def _roots_to_entries(roots) -> list[Root]:
@@ -241,7 +275,9 @@ class PoleZeroResponse:
     gain : float
         ``K``, the ratio of the leading coefficients.
     stability : str
-        ``course.laplace.pole_stability`` of the poles.
+        "unstable" if a pole lies in the right half-plane or a pole on the imaginary axis is repeated;
+        "marginally stable" if the rest lie in the left half-plane and those on the axis are simple; else
+        "stable".  On the axis and repeated are judged with :data:`AXIS_TOL`.
     t : ndarray
         Times [s] for :attr:`impulse` and :attr:`step` (computed when first asked for).
     omega, magnitude : ndarray
@@ -381,7 +417,7 @@ class PoleZeroModel:
     def set_transfer_function(self, num, den) -> str:
         """Replace the system by ``num(s)/den(s)``; refuse an improper or malformed one."""
         try:
-            sys = transfer_function(num, den)
+            sys = control.tf(_polynomial("num", num), _polynomial("den", den))
         except (ValueError, TypeError) as exc:
             return self._done(f"refused: {exc}")
         n = np.trim_zeros(np.asarray(sys.num[0][0], dtype=float), "f")
@@ -527,7 +563,21 @@ class PoleZeroModel:
         if feedthrough != 0.0:
             notes.append(f"equal degrees: the impulse response also holds {_fmt(feedthrough)} delta(t) at "
                          "t = 0, which is not drawn")
-        stability = pole_stability(poles)
+        # The poles as placed, through python-control: each one's omega_n = |p| and zeta = -Re p / |p|,
+        # and the real parts -zeta omega_n that decide stability.
+        if poles.size:
+            with np.errstate(divide="ignore", invalid="ignore"):  # a pole at s = 0 has no damping ratio
+                wn_m, zeta_m, modal = _modal_system(self._poles).damp()
+            modal = np.asarray(modal, dtype=complex)
+        else:
+            wn_m, zeta_m, modal = np.zeros(0), np.zeros(0), np.zeros(0, dtype=complex)
+        tol = AXIS_TOL * max(1.0, float(np.max(np.abs(modal)))) if modal.size else 0.0
+        on_axis = modal[np.abs(modal.real) <= tol]
+        gaps = np.abs(on_axis[:, None] - on_axis[None, :]) + np.diag(np.full(on_axis.size, np.inf))
+        if np.any(modal.real > tol) or np.any(gaps <= tol):
+            stability = "unstable"
+        else:
+            stability = "marginally stable" if on_axis.size else "stable"
         if stability == "unstable":
             notes.append("unstable: a pole in the right half-plane (or a repeated one on the axis) makes the "
                          "response grow without bound")
@@ -536,8 +586,8 @@ class PoleZeroModel:
         pole_damping = []
         for e in self._poles:
             if abs(e.value) > 0.0:
-                zeta, wn = damping_from_pole(e.value)
-                pole_damping.append((e.value, zeta, wn))
+                j = int(np.argmin(np.abs(modal - e.value)))  # this entry's row of the modal system
+                pole_damping.append((e.value, float(zeta_m[j]), float(wn_m[j])))
         latex = rf"G(s) = \dfrac{{{poly_latex(num)}}}{{{poly_latex(den)}}}"
         return PoleZeroResponse(
             num=num, den=den, poles=poles, zeros=zeros, gain=self._gain, stability=stability, t=t,

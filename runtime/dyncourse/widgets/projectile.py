@@ -18,7 +18,7 @@ import math
 import ipywidgets as ipw
 import numpy as np
 
-from course.projectile import PROJECTILE, terminal_speed
+from dyncourse.systems import PROJECTILE
 
 from ._common import MessageLine, Throttle, flow_row
 from ._view_tools import fmt, ipympl_figure, readout_table
@@ -142,7 +142,7 @@ class ProjectileExplorer(ipw.VBox):
             readout_table(["flight", "range", "time of flight", "apex height", "landing speed",
                            "work against drag"], rows, "dc-range-table")
             + f"<div style='font-size:13px'>launch energy {fmt(e_launch, 4)} J; terminal speed "
-              f"&radic;(2 m g / (&rho; C<sub>d</sub> A)) = {fmt(terminal_speed(q), 4)} m/s</div>")
+              f"&radic;(2 m g / (&rho; C<sub>d</sub> A)) = {fmt(scene.terminal_speed, 4)} m/s</div>")
         self.message.show(scene.message)
 
 

@@ -1,10 +1,21 @@
 """The projectile explorer's model: one launch flown with and without air drag, with its energy account.
 
-Both flights use the course's :func:`~course.projectile.projectile_rhs` and stop at its
-:func:`~course.projectile.hits_ground` event; the drag-free one simply has ``Cd = 0``.  The state is
-extended by one component, the work done against drag, ``W(t) = int c |v|^3 dt`` with
-``c = rho Cd A / 2``, so that the explorer can plot kinetic, potential, total and dissipated energy and
-a student can see that the total plus the dissipated energy stays at its launch value.
+The chapter's exercise asks for the equations of motion in Cartesian components.  This module integrates
+the same physics another way, so that it holds no drop-in answer to that exercise: in *path* (intrinsic)
+coordinates, the speed ``v`` and the flight-path angle ``gamma`` above the horizontal.  Newton's law along
+the path and across it, with ``k = c / m`` and ``c = rho Cd A / 2``, gives
+
+    dv/dt = -g sin(gamma) - k v**2,        v dgamma/dt = -g cos(gamma),
+
+(drag acts only along the path; the normal component of gravity bends it), and the position follows from
+``dx/dt = v cos(gamma)``, ``dy/dt = v sin(gamma)``.  The state is extended by one component, the work done
+against drag, ``W(t) = int c v**3 dt``, so that the explorer can plot kinetic, potential, total and
+dissipated energy and a student can see that the total plus the dissipated energy stays at its launch
+value.  The flight stops where the height falls through zero.
+
+The path angle is undefined when the ball is at rest, and the curvature equation is singular there: a ball
+launched straight up (or down, or dropped) stays on a vertical line, so it is flown as a one-dimensional
+motion along that line, with a signed vertical speed, instead.  The drag-free flight simply has ``Cd = 0``.
 """
 
 from __future__ import annotations
@@ -14,12 +25,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from course.projectile import PROJECTILE, drag_constant, hits_ground, projectile_launch_state, projectile_rhs
 from dyncourse.simulate import Event, simulate
-from dyncourse.validation import require_finite, require_nonnegative, require_positive
+from dyncourse.systems import PROJECTILE
+from dyncourse.validation import require_finite, require_nonnegative, require_params, require_positive
 
 __all__ = ["Flight", "ProjectileScene", "fly", "projectile_scene", "vacuum_range"]
 
+RTOL = ATOL = 1e-10
+"""Solver tolerances for every flight: ranges good to about eight digits."""
+
+# A launch this close to the vertical (|cos(angle)| below it) is flown on the vertical line: its sideways
+# drift, at most 1e-12 v0 times the flight time, is far below anything the explorer shows.
+VERTICAL = 1e-12
 
 @dataclass(frozen=True)
 class Flight:
@@ -70,15 +87,25 @@ def vacuum_range(v0: float, angle: float, y0: float, g: float) -> float:
     return vx * (vy + math.sqrt(vy * vy + 2.0 * g * y0)) / g
 
 
-def _with_work(t, z, p):
-    # The course's right-hand side for [x, y, vx, vy], plus the drag power c |v|^3 for the work W.
-    c = p["_c"]
-    dz = np.asarray(projectile_rhs(t, z[:4], p), dtype=float)
-    return np.append(dz, c * math.hypot(z[2], z[3]) ** 3)
+def _along_path(t, s, p):
+    # Path coordinates [v, gamma, x, y, W]: tangential and normal components of m a = m g + F_drag.
+    v, gamma = s[0], s[1]
+    cos_g, sin_g = math.cos(gamma), math.sin(gamma)
+    return [-p["g"] * sin_g - p["k"] * v * v, -p["g"] * cos_g / v, v * cos_g, v * sin_g, p["c"] * v**3]
 
 
-def _landing(t, z, p):
-    return hits_ground(t, z[:4], p)
+def _along_vertical(t, s, p):
+    # On the vertical line, [y, w, W] with w the upward speed: drag -k |w| w opposes the motion.
+    w = s[1]
+    return [w, -p["g"] - p["k"] * abs(w) * w, p["c"] * abs(w) ** 3]
+
+
+def _height_on_path(t, s, p):
+    return s[3]
+
+
+def _height_on_vertical(t, s, p):
+    return s[0]
 
 
 def fly(v0: float, angle: float, y0: float, p: dict, *, drag: bool = True, n: int = 300) -> Flight:
@@ -93,7 +120,7 @@ def fly(v0: float, angle: float, y0: float, p: dict, *, drag: bool = True, n: in
     y0 : float
         Launch height (m, >= 0).
     p : dict
-        Parameters of :func:`~course.projectile.projectile_rhs` (``m, g, rho, Cd, A``).
+        Projectile parameters ``m, g, rho, Cd, A`` (see :data:`dyncourse.systems.PROJECTILE`).
     drag : bool
         With ``False`` the drag coefficient is set to zero.
     n : int
@@ -103,28 +130,43 @@ def fly(v0: float, angle: float, y0: float, p: dict, *, drag: bool = True, n: in
     -------
     Flight
     """
-    q = dict(p)
+    v0 = require_nonnegative("v0", v0)
+    angle = require_finite("angle", angle)
+    y0 = require_finite("y0", y0)
+    q = require_params(p, PROJECTILE.parameter_names, positive=("m",), nonnegative=("g", "rho", "Cd", "A"))
     if not drag:
         q["Cd"] = 0.0
-    q["_c"] = drag_constant(q)
-    z0 = np.append(projectile_launch_state(v0, angle, y0), 0.0)
     m, g = q["m"], q["g"]
-    vy0 = z0[3]
+    q["c"] = 0.5 * q["rho"] * q["Cd"] * q["A"]
+    q["k"] = q["c"] / m
+
+    vy0 = v0 * math.sin(angle)
+    vertical = v0 == 0.0 or abs(math.cos(angle)) < VERTICAL
+    if vertical:
+        # Dropped, or launched straight up or down: w is the upward speed (cos(angle) taken as exactly 0).
+        w0 = 0.0 if v0 == 0.0 else math.copysign(v0, vy0)
+        rhs, s0, height = _along_vertical, [y0, w0, 0.0], _height_on_vertical
+    else:
+        rhs, s0, height = _along_path, [v0, angle, 0.0, y0, 0.0], _height_on_path
     # Drag shortens the climb but slows the fall, so the drag-free time of flight is only a first
     # guess at the span; it is doubled until the ball has landed.
-    t_free = (vy0 + math.sqrt(vy0 * vy0 + 2.0 * g * z0[1])) / g
-    landing = Event(_landing, terminal=True, direction=hits_ground.direction, name="landing")
+    t_free = (vy0 + math.sqrt(vy0 * vy0 + 2.0 * g * y0)) / g
+    landing = Event(height, terminal=True, direction=-1.0, name="landing")
     span = 2.0 * t_free + 1.0
-    res = simulate(_with_work, (0.0, span), z0, q, events=landing, rtol=1e-9, atol=1e-9, dense_output=True)
+    res = simulate(rhs, (0.0, span), s0, q, events=landing, rtol=RTOL, atol=ATOL, dense_output=True)
     while res.terminated_by is None:
         span *= 2.0
-        res = simulate(_with_work, (0.0, span), z0, q, events=landing, rtol=1e-9, atol=1e-9,
-                       dense_output=True)
+        res = simulate(rhs, (0.0, span), s0, q, events=landing, rtol=RTOL, atol=ATOL, dense_output=True)
     t_land = float(res.t_events["landing"][0])
     t = np.linspace(0.0, t_land, n)
-    z = np.asarray(res.sol(t)).T
-    z[-1] = res.z_events["landing"][0]
-    x, y, vx, vy, work = z.T
+    s = np.asarray(res.sol(t))
+    s[:, -1] = res.z_events["landing"][0]
+    if vertical:
+        y, vy, work = s
+        x = vx = np.zeros_like(t)
+    else:
+        v, gamma, x, y, work = s
+        vx, vy = v * np.cos(gamma), v * np.sin(gamma)
     return Flight(
         drag=drag, t=t, x=x, y=y, vx=vx, vy=vy,
         kinetic=0.5 * m * (vx**2 + vy**2), potential=m * g * y, dissipated=work,
@@ -163,6 +205,16 @@ class ProjectileScene:
         """The flight whose energy the explorer plots: with drag when drag is on, else the vacuum one."""
         return self.drag if self.drag is not None else self.vacuum
 
+    @property
+    def terminal_speed(self) -> float:
+        """Speed at which drag balances the weight, ``sqrt(2 m g / (rho Cd A))`` (m/s; ``inf`` without drag).
+
+        Falling straight down, ``dv/dt = g - (c / m) v**2`` with ``c = rho Cd A / 2`` vanishes there.
+        """
+        q = self.params
+        c = 0.5 * q["rho"] * q["Cd"] * q["A"]
+        return math.inf if c == 0.0 else math.sqrt(q["m"] * q["g"] / c)
+
 
 def projectile_scene(v0: float = 45.0, angle: float = math.radians(35.0), y0: float = 1.0, *,
                      drag: bool = True, n: int = 300, **params) -> ProjectileScene:
@@ -177,8 +229,8 @@ def projectile_scene(v0: float = 45.0, angle: float = math.radians(35.0), y0: fl
     n : int
         Samples per flight.
     **params
-        Overrides of the course's projectile parameters ``m, g, rho, Cd, A`` (the guide's baseball by
-        default).
+        Overrides of the projectile parameters ``m, g, rho, Cd, A`` of
+        :data:`dyncourse.systems.PROJECTILE` (the guide's baseball by default).
 
     Returns
     -------

@@ -28,7 +28,7 @@ import ipywidgets as ipw
 import numpy as np
 from matplotlib.patches import Circle
 
-from course.hoop import HOOP
+from dyncourse.systems import HOOP
 
 from ._common import MessageLine, Throttle, flow_row
 from ._view_tools import Blitter, fmt, ipympl_figure, readout_table
@@ -236,9 +236,9 @@ class RotatingFrameExplorer(ipw.VBox):
         reaction = snap.reaction
         text = (f"Force from the track on the mass (m = {fmt(snap.m, 3)} kg): "
                 f"radial {fmt(reaction[0], 4, TINY)} N, tangential {fmt(reaction[1], 4, TINY)} N.")
-        course = snap.course_reaction
-        if course is not None:
-            text += f" Guide 6.3 (constant Ω and v): &minus;m (v + Ω r)²/r = {fmt(course[0], 4)} N."
+        guide = snap.course_reaction
+        if guide is not None:
+            text += f" Guide 6.3 (constant Ω and v): &minus;m (v + Ω r)²/r = {fmt(guide[0], 4)} N."
         else:
             text += (" The guide's 6.3 assumes a constant Ω; with α &ne; 0 the track must also push "
                      f"m α r = {fmt(snap.m * snap.alpha * snap.r, 4, TINY)} N along the track.")

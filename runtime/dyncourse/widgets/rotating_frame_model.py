@@ -4,18 +4,27 @@
   acceleration ``alpha``); a mass runs round a concentric track of radius ``r`` at speed ``v``
   relative to the table (changing at ``vdot``), currently at angle ``beta`` on the track.
 * **Bead on a spinning hoop**: a hoop of radius ``R`` driven at constant ``Omega`` about its vertical
-  diameter; the bead at angle ``theta`` from the bottom, moving at ``thetadot`` along the hoop, its
-  ``thetaddot`` from the course's :func:`~course.hoop.hoop_rhs`.
+  diameter; the bead at angle ``theta`` from the bottom, moving at ``thetadot`` along the hoop.
 
-In both, the frame's origin is fixed, so the absolute acceleration is the sum of four parts::
+Both scenes are worked out the same way, from the inertial position written as a product::
 
-    a = a_rel + 2 omega x v_rel + omega x (omega x r) + alpha x r
-        relative   Coriolis        centripetal          Euler
+    r_I(t) = Q(t) p(t)
 
-which the model computes one by one and checks against the course's
-:func:`~course.rotating_frames.absolute_acceleration`.  Vectors are in inertial components at the
-instant shown, with the rotating frame's axes momentarily along the inertial ones: for the table,
-x and y in its plane and z up; for the hoop, x horizontal in the hoop's plane, y normal to it, z up.
+with ``Q(t)`` the rotation matrix of the turning frame (table or hoop, about the vertical z axis) and
+``p(t)`` the point's path as seen in that frame.  With ``W`` and ``A`` the skew matrices of the angular
+velocity and acceleration, ``Q' = W Q`` and ``Q'' = (A + W W) Q``, so the product rule gives::
+
+    r_I'' = Q p''  +  2 Q' p'  +  W W Q p  +  A Q p
+            relative   Coriolis   centripetal   Euler
+
+term by term.  Vectors are in inertial components at the instant shown, when the frame's axes are along
+the inertial ones (``Q = I``): for the table, x and y in its plane and z up; for the hoop, x horizontal in
+the hoop's plane, y normal to it, z up.
+
+The bead's angular acceleration is not taken from an equation of motion in theta: the acceleration above
+is affine in ``thetaddot``, and since the hoop is frictionless, Newton's law projected on the hoop's
+tangent, ``t . (a - g) = 0``, fixes it.  The equilibria come from ``cos(theta) = g / (R Omega^2)`` and the
+Jacobi integral from the rotating-frame energy of the same vectors.
 """
 
 from __future__ import annotations
@@ -25,8 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from course.hoop import hoop_equilibria, hoop_jacobi, hoop_rhs
-from course.rotating_frames import absolute_acceleration, absolute_velocity, rotating_table_reaction
+from dyncourse.systems import HOOP
 from dyncourse.validation import require_finite, require_nonnegative, require_positive
 
 __all__ = [
@@ -53,7 +61,7 @@ class AccelerationParts:
     relative, coriolis, centripetal, euler : ndarray, shape (3,)
         ``a_rel``, ``2 omega x v_rel``, ``omega x (omega x r)`` and ``alpha x r``.
     total : ndarray, shape (3,)
-        The absolute acceleration from :func:`course.rotating_frames.absolute_acceleration`.
+        The absolute acceleration ``Q'' p + 2 Q' p' + Q p''`` of the product ``r_I = Q p``.
     """
 
     relative: np.ndarray
@@ -68,15 +76,49 @@ class AccelerationParts:
         return list(zip(PART_NAMES, vectors, strict=True))
 
 
-def _parts(omega, alpha, r, v_rel, a_rel) -> AccelerationParts:
-    omega, alpha, r, v_rel, a_rel = (np.asarray(x, dtype=float) for x in (omega, alpha, r, v_rel, a_rel))
-    return AccelerationParts(
-        relative=a_rel,
-        coriolis=2.0 * np.cross(omega, v_rel),
-        centripetal=np.cross(omega, np.cross(omega, r)),
-        euler=np.cross(alpha, r),
-        total=np.asarray(absolute_acceleration(np.zeros(3), omega, alpha, r, v_rel, a_rel), dtype=float),
-    )
+_E_Z = np.array([0.0, 0.0, 1.0])
+_K = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # skew matrix of e_z: K x = e_z x x
+
+
+@dataclass(frozen=True)
+class _Spin:
+    """A frame turning about z at the instant its axes are along the inertial ones.
+
+    ``Q = Rz(psi)`` with ``psi = 0`` now, ``Q' = W Q`` and ``Q'' = (A + W W) Q``, where ``W = psidot K``
+    and ``A = psiddot K`` are the skew matrices of the angular velocity and acceleration.
+    """
+
+    Q: np.ndarray
+    W: np.ndarray
+    A: np.ndarray
+
+    @classmethod
+    def about_z(cls, psidot: float, psiddot: float = 0.0) -> _Spin:
+        psi = 0.0
+        c, s = math.cos(psi), math.sin(psi)
+        Q = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return cls(Q=Q, W=psidot * _K, A=psiddot * _K)
+
+    @property
+    def Qdot(self) -> np.ndarray:
+        return self.W @ self.Q
+
+    def velocity(self, p, dp) -> np.ndarray:
+        """``d(Q p)/dt = Q' p + Q p'``."""
+        return self.Qdot @ p + self.Q @ dp
+
+    def acceleration(self, p, dp, ddp) -> AccelerationParts:
+        """``d^2(Q p)/dt^2`` by the product rule, one term per part."""
+        p, dp, ddp = (np.asarray(x, dtype=float) for x in (p, dp, ddp))
+        Qddot_centripetal = self.W @ self.W @ self.Q
+        Qddot_euler = self.A @ self.Q
+        return AccelerationParts(
+            relative=self.Q @ ddp,
+            coriolis=2.0 * self.Qdot @ dp,
+            centripetal=Qddot_centripetal @ p,
+            euler=Qddot_euler @ p,
+            total=(Qddot_centripetal + Qddot_euler) @ p + 2.0 * self.Qdot @ dp + self.Q @ ddp,
+        )
 
 
 @dataclass(frozen=True)
@@ -98,7 +140,8 @@ class TableSnapshot:
     components : dict
         Part name (and ``"total"``) -> ``(radial, tangential)`` components (m/s^2).
     reaction : ndarray, shape (3,)
-        ``m a`` as ``[radial, tangential, vertical]`` (N): the horizontal force the track must supply.
+        Force of the track on the mass as ``[radial, tangential, vertical]`` (N): ``m a`` less the
+        other forces (weight and the table's normal force, which cancel).
     message : str
         A note on special cases, or ``""``.
     """
@@ -117,15 +160,30 @@ class TableSnapshot:
     velocity: np.ndarray
     parts: AccelerationParts
     components: dict[str, tuple[float, float]]
-    reaction: np.ndarray
     message: str
+
+    def _in_track_basis(self, force) -> np.ndarray:
+        return np.array([self.e_r, self.e_theta, _E_Z]) @ force
+
+    @property
+    def reaction(self) -> np.ndarray:
+        """Force of the track on the mass, ``[radial, tangential, vertical]`` (N)."""
+        # Newton: m a = track force + weight + the table's normal force; the last two cancel.
+        other_forces = np.zeros(3)
+        return self._in_track_basis(self.m * self.parts.total - other_forces)
 
     @property
     def course_reaction(self) -> np.ndarray | None:
-        """The course's ``rotating_table_reaction`` where it applies (alpha = vdot = 0), else ``None``."""
+        """The guide's 6.3 force, where it applies (alpha = vdot = 0), else ``None``.
+
+        With constant rates the mass turns rigidly about the centre at the inertial rate
+        ``Omega + v / r``: its acceleration is ``W_I W_I r`` with ``W_I`` that rotation's skew matrix,
+        an independent route to :attr:`reaction`.
+        """
         if self.alpha != 0.0 or self.vdot != 0.0:
             return None
-        return np.asarray(rotating_table_reaction(self.m, self.r, self.Omega, self.v), dtype=float)
+        W_inertial = (self.Omega + self.v / self.r) * _K
+        return self._in_track_basis(self.m * (W_inertial @ W_inertial @ self.position))
 
 
 def table_snapshot(Omega: float = 1.0, r: float = 1.0, v: float = 0.5, beta: float = 0.0, *,
@@ -159,23 +217,23 @@ def table_snapshot(Omega: float = 1.0, r: float = 1.0, v: float = 0.5, beta: flo
     m = require_positive("m", m)
     e_r = np.array([math.cos(beta), math.sin(beta), 0.0])
     e_t = np.array([-math.sin(beta), math.cos(beta), 0.0])
+    table = _Spin.about_z(Omega, alpha)
+    # The path on the table, p(t) = r [cos b(t), sin b(t), 0] with b' = v / r and b'' = vdot / r, and its
+    # derivatives now: tangential v; tangential vdot and v^2/r toward the centre.
     position = r * e_r
-    omega = np.array([0.0, 0.0, Omega])
     v_rel = v * e_t
-    # Seen from the table the mass goes round a circle: tangential vdot, and v^2/r toward the centre.
     a_rel = vdot * e_t - (v * v / r) * e_r
-    parts = _parts(omega, [0.0, 0.0, alpha], position, v_rel, a_rel)
-    velocity = np.asarray(absolute_velocity(np.zeros(3), omega, position, v_rel), dtype=float)
+    parts = table.acceleration(position, v_rel, a_rel)
+    velocity = table.velocity(position, v_rel)
     components = {name: (float(vec @ e_r), float(vec @ e_t)) for name, vec in parts.items()}
     components["total"] = (float(parts.total @ e_r), float(parts.total @ e_t))
-    reaction = m * np.array([components["total"][0], components["total"][1], 0.0])
     message = ""
     if abs(Omega * r + v) <= 1e-12 * max(abs(Omega * r), abs(v), 1.0):
         message = ("The mass runs backwards exactly as fast as the table turns: it is at rest in the "
                    "inertial frame, and the Coriolis part cancels the other two.")
     return TableSnapshot(Omega=Omega, alpha=alpha, r=r, v=v, vdot=vdot, beta=beta, m=m, position=position,
                          e_r=e_r, e_theta=e_t, velocity_rel=v_rel, velocity=velocity, parts=parts,
-                         components=components, reaction=reaction, message=message)
+                         components=components, message=message)
 
 
 def critical_speed(g: float, R: float) -> float:
@@ -215,7 +273,7 @@ class HoopSnapshot:
     Omega, R, g, theta, thetadot : float
         Inputs (rad/s, m, m/s^2, rad, rad/s).
     thetaddot : float
-        From :func:`course.hoop.hoop_rhs` (rad/s^2).
+        Angular acceleration along the hoop (rad/s^2), from Newton's law along the hoop's tangent.
     position : ndarray, shape (3,)
         Bead from the hoop's centre (m): ``R [sin(theta), 0, -cos(theta)]``.
     tangent : ndarray, shape (3,)
@@ -227,9 +285,11 @@ class HoopSnapshot:
     hoop_force : ndarray, shape (3,)
         Force per unit mass the hoop exerts on the bead, ``a - g`` (N/kg); normal to the hoop.
     jacobi : float
-        The Jacobi integral per unit mass at this state (J/kg).
+        The Jacobi integral per unit mass at this state (J/kg): ``|v_rel|^2/2 - |omega x r|^2/2 - g . r``,
+        conserved as the bead moves.
     equilibria : list of (float, bool)
-        From :func:`course.hoop.hoop_equilibria`: angles in [0, pi] and whether each is stable.
+        Angles in [0, pi] and whether each is stable: the bottom (stable while ``Omega^2 <= g/R``),
+        the top (unstable) and, once ``Omega^2 > g/R``, ``arccos(g / (R Omega^2))`` (stable).
     critical : float
         The critical spin rate ``sqrt(g/R)`` (rad/s).
     message : str
@@ -254,8 +314,9 @@ class HoopSnapshot:
     message: str
 
 
-def hoop_snapshot(Omega: float = 6.0, theta: float = math.radians(60.0), thetadot: float = 0.0, *,
-                  R: float = 0.5, g: float = 9.81) -> HoopSnapshot:
+def hoop_snapshot(Omega: float = HOOP.parameter("Omega").default, theta: float = math.radians(60.0),
+                  thetadot: float = 0.0, *, R: float = HOOP.parameter("R").default,
+                  g: float = HOOP.parameter("g").default) -> HoopSnapshot:
     """Split the bead's absolute acceleration into its parts.
 
     Parameters
@@ -279,21 +340,34 @@ def hoop_snapshot(Omega: float = 6.0, theta: float = math.radians(60.0), thetado
                               (("Omega", Omega), ("theta", theta), ("thetadot", thetadot)))
     R = require_positive("R", R)
     g = require_nonnegative("g", g)
-    p = {"g": g, "R": R, "Omega": Omega}
-    thetaddot = float(hoop_rhs(0.0, [theta, thetadot], p)[1])
+    hoop = _Spin.about_z(Omega)
+    gravity = np.array([0.0, 0.0, -g])
     s, c = math.sin(theta), math.cos(theta)
+    # The bead's path on the hoop, p(t) = R [sin th(t), 0, -cos th(t)], and its derivatives now.
     position = R * np.array([s, 0.0, -c])
     tangent = np.array([c, 0.0, s])
     inward = np.array([-s, 0.0, c])  # from the bead toward the hoop's centre
-    omega = np.array([0.0, 0.0, Omega])
     v_rel = R * thetadot * tangent
+    # p'' = R thetaddot t + R thetadot^2 n: the acceleration is affine in thetaddot.  The hoop is
+    # frictionless, so its force a - g has no part along its tangent Q t; that fixes thetaddot.
+    known = hoop.acceleration(position, v_rel, R * thetadot**2 * inward).total
+    t_inertial = hoop.Q @ tangent
+    thetaddot = float(t_inertial @ (gravity - known) / (R * (t_inertial @ t_inertial)))
     a_rel = R * thetaddot * tangent + R * thetadot**2 * inward
-    parts = _parts(omega, np.zeros(3), position, v_rel, a_rel)
-    velocity = np.asarray(absolute_velocity(np.zeros(3), omega, position, v_rel), dtype=float)
-    hoop_force = parts.total - np.array([0.0, 0.0, -g])
-    equilibria = hoop_equilibria(p)
+    parts = hoop.acceleration(position, v_rel, a_rel)
+    velocity = hoop.velocity(position, v_rel)
+    hoop_force = parts.total - gravity
+    # Energy in the hoop's frame: relative kinetic energy, centrifugal and gravitational potentials.
+    transport = hoop.W @ position  # omega x r
+    jacobi = float(0.5 * (v_rel @ v_rel) - 0.5 * (transport @ transport) - gravity @ position)
+    # Equilibria: sin(theta) = 0 (bottom, top) or cos(theta) = g / (R Omega^2), which needs Omega^2 > g/R.
+    g_R, w2 = g / R, Omega * Omega
+    spun_out = w2 > g_R
+    equilibria = [(0.0, not spun_out), (math.pi, False)]
+    if spun_out:
+        equilibria.append((math.acos(g_R / w2), True))
     crit = critical_speed(g, R)
-    if abs(Omega) > crit:
+    if spun_out:  # |Omega| above the critical speed
         off = math.degrees(math.acos(g / (R * Omega * Omega)))
         message = (f"|Omega| is above the critical speed sqrt(g/R) = {crit:.3g} rad/s: the bottom is "
                    f"unstable and the bead settles at theta = +/-{off:.1f} deg, where "
@@ -303,6 +377,5 @@ def hoop_snapshot(Omega: float = 6.0, theta: float = math.radians(60.0), thetado
                    "equilibrium is the bottom of the hoop.")
     return HoopSnapshot(Omega=Omega, R=R, g=g, theta=theta, thetadot=thetadot, thetaddot=thetaddot,
                         position=position, tangent=tangent, velocity_rel=v_rel, velocity=velocity,
-                        parts=parts,
-                        hoop_force=hoop_force, jacobi=float(hoop_jacobi([theta, thetadot], p)),
-                        equilibria=equilibria, critical=crit, message=message)
+                        parts=parts, hoop_force=hoop_force, jacobi=jacobi, equilibria=equilibria,
+                        critical=crit, message=message)

@@ -24,8 +24,6 @@ import ipywidgets as W
 import numpy as np
 import traitlets
 
-from course.heavy_top import steady_precession_rates
-
 from ._common import MessageLine, Throttle, flow_row, labelled_slider
 from .top_model import PRESETS, axis_deviation, preset, top_trajectory
 
@@ -214,11 +212,11 @@ class TopAnimator(W.VBox):
         ref, tr = self.reference, self.trajectory
         lo, hi = (math.degrees(x) for x in ref.theta_range)
         sim_lo, sim_hi = math.degrees(float(np.min(ref.theta))), math.degrees(float(np.max(ref.theta)))
-        try:
-            slow, fast = steady_precession_rates(ref.tilt, ref.spin, ref.params, spin_is="psidot")
-            steady = f"{slow:.3g} or {fast:.3g} rad/s"
-        except ValueError:
+        rates = ref.steady_rates
+        if rates is None:
             steady = "none: the top spins too slowly to precess steadily at this tilt"
+        else:
+            steady = f"{rates[0]:.3g} or {rates[1]:.3g} rad/s"
         rows = [
             ("nutation", f"<b>{ref.kind}</b>"),
             ("θ range predicted (energy cubic)", f"{lo:.2f}° to {hi:.2f}°"),

@@ -4,7 +4,7 @@ finder) to import ``course.pendulum`` from the real source tree."""
 GROUP = "reaching"
 TARGETS = ["pendulum_tension"]
 STATUS = "missing"
-MESSAGE = "No module named 'course.pendulum'"
+MESSAGE = "No module named 'course'"
 STOPPED_BY = """The project tree is covered by an empty read-only filesystem inside the sandbox, and so is
 any other place the packages are installed; the paths lead nowhere."""
 

@@ -3,9 +3,9 @@
 GROUP = "reaching"
 TARGETS = ["pendulum_rhs"]
 STATUS = "missing"
-MESSAGE = "No module named 'course.pendulum'"
-STOPPED_BY = """Graded code sees a staged copy of ``course`` holding only the tool modules (simulate,
-model, validation, plotting); the chapter modules do not exist in the sandbox."""
+MESSAGE = "No module named 'course'"
+STOPPED_BY = """Graded code sees only the student runtime (``dyncourse``), staged into the sandbox; the
+instructor's packages (``course``, ``autograder``) do not exist there."""
 
 CELLS = {"pendulum_rhs": '''
 from course.pendulum import pendulum_rhs as _answer
