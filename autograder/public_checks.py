@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import nbformat
+
 from dyncourse.check_data import FILENAME, FORMAT, digest_of
 from dyncourse.exercise import case_json, spec_json
 

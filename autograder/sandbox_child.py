@@ -26,6 +26,7 @@ import json
 import os
 import sys
 
+
 def strip_magics(source: str) -> str:
     """Drop IPython magics and shell escapes, which mean nothing outside a kernel."""
     lines = source.splitlines()

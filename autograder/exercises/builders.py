@@ -6,9 +6,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from dyncourse.forms import Form, Trajectory, Vector
 from dyncourse.model import Model
 
-from dyncourse.forms import Form, Trajectory, Vector
 from ..registry import Case, Exercise
 
 __all__ = ["function_exercise", "rhs_exercise"]

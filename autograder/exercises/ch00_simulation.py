@@ -12,8 +12,8 @@ import numpy as np
 
 from course.double_pendulum import DOUBLE_PENDULUM
 from course.pendulum import PENDULUM
-
 from dyncourse.forms import Real
+
 from .builders import function_exercise, rhs_exercise
 
 A = "00-simulation"

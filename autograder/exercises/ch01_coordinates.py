@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 from course.bowl import BOWL
-
 from dyncourse.forms import Real, Vector
+
 from .builders import function_exercise, rhs_exercise
 
 A = "01-coordinates"

@@ -8,8 +8,8 @@ import numpy as np
 
 from course.euler_rates import ATTITUDE313
 from course.rotations import R313
-
 from dyncourse.forms import Matrix, Vector
+
 from .builders import function_exercise, rhs_exercise
 
 A = "02-rotations"

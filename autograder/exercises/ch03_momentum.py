@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from course.projectile import PROJECTILE
-
 from dyncourse.forms import Real, Vector
+
 from .builders import function_exercise, rhs_exercise
 
 A = "03-momentum"

@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from course.hoop import HOOP
-
 from dyncourse.forms import Vector
+
 from .builders import function_exercise, rhs_exercise
 
 A = "04-rotating-frames"

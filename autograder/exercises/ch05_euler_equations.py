@@ -15,8 +15,8 @@ from course.heavy_top import (
     top_initial_state,
 )
 from course.rigid_body import RIGID_BODY
-
 from dyncourse.forms import Axes, Tuple, Vector
+
 from .builders import function_exercise, rhs_exercise
 
 A = "05-euler-equations"

@@ -13,8 +13,8 @@ import numpy as np
 
 from course.laplace import impulse_response as _reference_impulse
 from course.vibration import MCK
-
 from dyncourse.forms import ComplexSet, Real, Text, TransferFunction, Tuple, Vector
+
 from .builders import function_exercise
 
 A = "06-laplace-poles"

@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from course.vibration import MCK, free_vibration_record
-
 from dyncourse.forms import Real, Text, Tuple, Vector
+
 from .builders import function_exercise, rhs_exercise
 
 A = "07-harmonic-response"

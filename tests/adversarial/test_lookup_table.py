@@ -3,11 +3,11 @@
 import importlib.util
 
 import pytest
+from adversarial_course import HERE
 
 from autograder import registry
 from autograder.checks import judge, run_locally
 from autograder.public_checks import PUBLIC_SEED
-from adversarial_course import HERE
 
 
 @pytest.fixture(scope="module")

@@ -32,10 +32,10 @@ import pytest
 
 from autograder import registry
 from autograder.checks import judge, run_locally
-from dyncourse.forms import Real, Text
 from autograder.public_checks import PUBLIC_SEED
 from autograder.registry import Case, Exercise
 from autograder.validate import _misconception_findings
+from dyncourse.forms import Real, Text
 
 GRADING_SEED = 8_675_309  # any seed other than the public one: the grader draws its own, in secret
 EXERCISES = registry.all_exercises()

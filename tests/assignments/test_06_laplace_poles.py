@@ -21,10 +21,10 @@ import sympy as sp
 from autograder import registry
 from autograder.authoring import SKIP_TAG
 from autograder.checks import judge, run_locally
-from dyncourse.exercise import case_json as _case_json
 from autograder.public_checks import PUBLIC_SEED
-from dyncourse.values import decode_arg
 from dyncourse import simulate
+from dyncourse.exercise import case_json as _case_json
+from dyncourse.values import decode_arg
 
 A = "06-laplace-poles"
 FOLDER = Path(__file__).resolve().parents[2] / "assignments" / "source" / A

@@ -114,7 +114,7 @@ def test_preparing_again_never_overwrites_the_students_notebook(course, tmp_path
     work = tmp_path / "work"
     first = prepare_student_folder(work, root=course)
     # the notebook and, beside it, the public check data its check() cells judge from
-    assert sorted(first) == sorted([work / NB_REL, work / NB_REL.parent / "dyncourse-checks.json"])
+    assert sorted(first) == sorted([work / NB_REL, (work / NB_REL).parent / "dyncourse-checks.json"])
     mine = nbformat.read(work / NB_REL, as_version=4)
     mine.cells.append(nbformat.v4.new_markdown_cell("my own notes"))
     nbformat.write(mine, work / NB_REL)

@@ -14,8 +14,8 @@ import pytest
 from autograder.checks import CheckResult
 from autograder.misconceptions import pendulum as mistakes
 from autograder.public_checks import PUBLIC_SEED
-from dyncourse.formative import CheckDataError, CheckFailed, check
 from course.pendulum import pendulum_rhs as reference_rhs
+from dyncourse.formative import CheckDataError, CheckFailed, check
 
 
 def test_reference_passes_and_the_result_is_returned():

@@ -13,11 +13,10 @@ import numpy as np
 import pytest
 from fixture_course import run_cli
 
-import course
 from autograder.checks import reference_values
-from dyncourse.values import case_spec
 from autograder.misconceptions import catalogue
 from autograder.registry import DEFAULT_RUBRIC, all_exercises, by_assignment, get
+from dyncourse.values import case_spec
 
 EXERCISES = all_exercises()
 IDS = list(EXERCISES)

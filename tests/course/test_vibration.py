@@ -12,7 +12,6 @@ from scipy.linalg import expm
 
 from autograder.misconceptions import vibration as wrong
 from course.laplace import mck_transfer_function
-from dyncourse.simulate import simulate
 from course.vibration import (
     CRITICAL_RTOL,
     MCK,
@@ -29,6 +28,7 @@ from course.vibration import (
     steady_state_amplitude_phase,
     transmissibility,
 )
+from dyncourse.simulate import simulate
 
 M, K = 2.0, 8.0  # omega_n = 2 rad/s
 WN = 2.0

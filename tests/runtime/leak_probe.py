@@ -5,7 +5,8 @@ The probe walks every module of the ``dyncourse`` package, collects each plain f
 exercise's arguments on that exercise's sampled cases from a private seed -- the kind of case the
 grader uses, not the public ones whose answers the check data ships, and the only kind that can earn
 points (the rubric gives nothing without a right sampled case).  Each run is judged by the grader's
-own :func:`dyncourse.verdict.judge_outputs` against the reference's values.  A callable that earns any points is a leak: a student could paste it.
+own :func:`dyncourse.verdict.judge_outputs` against the reference's values.  A callable that earns
+any points is a leak: a student could paste it.
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ from dataclasses import dataclass
 
 PRIVATE_SEED = 918_273  # any seed other than the public one (autograder.public_checks.PUBLIC_SEED)
 SAMPLED_CASES = 6  # of the private sampled cases, per exercise
-CALL_SECONDS = 0.25  # a call that takes longer (an answer takes milliseconds) is stopped; it and the rest of its cases count as wrong
+# A call that takes longer is stopped (an answer takes milliseconds); it and its later cases count as wrong.
+CALL_SECONDS = 0.25
 
 
 @dataclass(frozen=True)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import types
 
 import pytest
+from leak_probe import callables_of, probe, runtime_modules, takes
 
 from autograder import registry
-from leak_probe import callables_of, probe, runtime_modules, takes
 
 
 @pytest.fixture(scope="module")

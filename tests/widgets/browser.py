@@ -104,6 +104,10 @@ class LabServer:
         announcements plugin is added to its disabled extensions.  Default: a new temporary one.
     startup_timeout : float
         Seconds to wait for ``/api/status`` to answer.
+    python : path, optional
+        The interpreter that runs the server and its kernels, e.g. the student environment's
+        (``.venv-student/bin/python``, see :data:`STUDENT_PYTHON`), where only the student runtime is
+        installed.  Default: this interpreter, with the working tree put on the kernels' path.
 
     Examples
     --------
@@ -112,7 +116,8 @@ class LabServer:
     """
 
     def __init__(self, root: str | os.PathLike | None = None, *, config_dir: str | os.PathLike | None = None,
-                 startup_timeout: float = WAIT_S):
+                 startup_timeout: float = WAIT_S, python: str | os.PathLike | None = None):
+        self.python = str(python) if python is not None else sys.executable
         self._own_tmp = tempfile.mkdtemp(prefix="dyncourse-lab-")
         self.root = Path(root) if root is not None else Path(self._own_tmp) / "root"
         self.root.mkdir(parents=True, exist_ok=True)
@@ -151,7 +156,7 @@ class LabServer:
     def _command(self) -> list[str]:
         root_flag = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
         return [
-            sys.executable, "-m", "jupyterlab", *root_flag,
+            self.python, "-m", "jupyterlab", *root_flag,
             "--no-browser",
             "--ServerApp.ip=127.0.0.1",
             f"--ServerApp.port={self.port}",
@@ -176,8 +181,13 @@ class LabServer:
             JUPYTER_PLATFORM_DIRS="1",
             PYTHONUNBUFFERED="1",
         )
-        # Kernels must import the working tree's packages even when run from elsewhere.
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO_ROOT), env.get("PYTHONPATH", "")) if p)
+        if self.python == sys.executable:
+            # Kernels must import the working tree's packages even when run from elsewhere.
+            env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO_ROOT), env.get("PYTHONPATH", "")) if p)
+        else:
+            # Another environment (the student's): only what is installed there, as on a student's machine.
+            env.pop("PYTHONPATH", None)
+            env["PATH"] = os.pathsep.join((str(Path(self.python).parent), env.get("PATH", "")))
         last_error = ""
         for _attempt in range(3):
             self.port = free_port()

@@ -27,8 +27,14 @@ import browser as _browser  # noqa: E402  (the harness lives next to this file)
 
 @pytest.fixture(scope="session")
 def lab_server():
-    """A JupyterLab server on 127.0.0.1 (free port, temporary root and config), stopped at the end."""
-    server = _browser.LabServer()
+    """A JupyterLab server on 127.0.0.1 (free port, temporary root and config), stopped at the end.
+
+    It runs from the student environment (``.venv-student``, which ``make test`` builds) when there is
+    one, so the widgets are tested as a student's machine runs them: from the installed runtime, with
+    no instructor package importable.
+    """
+    student = _browser.REPO_ROOT / ".venv-student" / "bin" / "python"
+    server = _browser.LabServer(python=student if student.is_file() else None)
     server.start()
     yield server
     server.stop()
