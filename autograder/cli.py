@@ -70,6 +70,17 @@ def _cmd_grade(args) -> int:
         limits = {"total_seconds": args.timeout}
     if args.allow_unsealed and isolation_level() == "none":
         print(unsealed_warning(), file=sys.stderr, flush=True)
+    if args.student_python:
+        from .sandbox import STUDENT_PYTHON_VAR, interpreter
+
+        python = str(Path(args.student_python).absolute())
+        try:
+            interpreter(python)
+        except SandboxUnavailable as exc:
+            print(f"dyncourse grade: {exc}", file=sys.stderr)
+            return 4
+        # The workers inherit it: every sandbox runs the student's cells with that interpreter.
+        os.environ[STUDENT_PYTHON_VAR] = python
     try:
         report = grade_assignment(args.assignment, Path(args.submissions), Path(args.out), workers=args.workers,
                                   source_root=_course_root(args), db_url=args.db, feedback=not args.no_feedback,
@@ -204,6 +215,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-feedback", action="store_true", help="skip the feedback HTML")
     p.add_argument("--wait", action="store_true", help="wait for another grader on OUT instead of refusing")
     p.add_argument("--timeout", type=float, default=None, metavar="S", help="wall-clock limit per notebook run")
+    p.add_argument("--student-python", default=None, metavar="PYTHON",
+                   help="run the students' code with this interpreter, of an environment holding the student "
+                        "runtime alone (e.g. .venv-student/bin/python): the sandbox then holds exactly what a "
+                        "student's machine has (default: $DYNCOURSE_STUDENT_PYTHON, else the grader's own)")
     p.add_argument("--allow-unsealed", action="store_true",
                    help="where no sandbox isolation is available (no root and no user namespaces), grade anyway "
                         "with resource limits only; student code can then read the reference answers and "

@@ -308,13 +308,61 @@ def _setid_programs() -> tuple[str, ...]:
     return tuple(sorted(found))
 
 
-def _hide_plan(workdir: Path, extra_hidden) -> list:
-    venv = Path(sys.prefix).resolve()
-    base = Path(sys.base_prefix).resolve()
+STUDENT_PYTHON_VAR = "DYNCOURSE_STUDENT_PYTHON"
+"""Environment variable naming the interpreter of a student environment to run graded code with."""
+
+
+@dataclass(frozen=True)
+class Interpreter:
+    """The Python that runs graded code: its executable, environment prefixes and site-packages."""
+
+    executable: str
+    prefix: Path
+    base_prefix: Path
+    site: tuple[str, ...]
+
+    @property
+    def is_grader(self) -> bool:
+        """Whether this is the grader's own interpreter (its environment also holds the instructor side)."""
+        return self.prefix == Path(sys.prefix).resolve()
+
+
+def interpreter(python: str | os.PathLike | None = None) -> Interpreter:
+    """The interpreter graded code runs with: ``python``, else ``$DYNCOURSE_STUDENT_PYTHON``, else this one.
+
+    A student environment (the student runtime installed alone, as on a student's machine or in a
+    hub's student image) makes the sandbox hold exactly what the student had: its packages, and
+    nothing of the grader's environment, which is covered.
+    """
+    chosen = python or os.environ.get(STUDENT_PYTHON_VAR)
+    if not chosen:
+        return Interpreter(sys.executable, Path(sys.prefix).resolve(), Path(sys.base_prefix).resolve(),
+                           tuple(_site_paths()))
+    return _describe_interpreter(str(chosen))
+
+
+@functools.cache
+def _describe_interpreter(python: str) -> Interpreter:
+    probe = ("import json, sys, sysconfig; p = sysconfig.get_paths(); "
+             "print(json.dumps([sys.executable, sys.prefix, sys.base_prefix, p['purelib'], p['platlib']]))")
+    try:
+        done = subprocess.run([python, "-I", "-c", probe], capture_output=True, text=True, timeout=60, check=True)
+        executable, prefix, base, purelib, platlib = json.loads(done.stdout)
+    except (OSError, subprocess.SubprocessError, ValueError) as exc:
+        raise SandboxUnavailable(f"the student interpreter {python} cannot be run: {exc}") from None
+    return Interpreter(executable, Path(prefix).resolve(), Path(base).resolve(),
+                       tuple(dict.fromkeys(p for p in (purelib, platlib) if p)))
+
+
+def _hide_plan(workdir: Path, extra_hidden, interp: Interpreter | None = None) -> list:
+    interp = interp or interpreter(None)
+    venv, base = interp.prefix, interp.base_prefix
     hidden = {PROJECT_ROOT, Path("/tmp"), Path("/var/tmp"), Path("/dev/shm"), Path("/root"), Path("/home")}
     hidden |= _top_level_dirs()
     hidden |= {Path(p).resolve() for p in extra_hidden}
     hidden |= _package_dirs()
+    if not interp.is_grader:
+        hidden.add(Path(sys.prefix).resolve())  # the grader's environment: the instructor side is installed there
     exposed = [venv, base, workdir]
     plan = []
     # Outer folders first so that an inner hidden folder is covered inside the outer cover (and a
@@ -413,7 +461,7 @@ def _parse_report(line: bytes, *, cost_checked: bool = False) -> dict | None:
 class _Run:
     """One subprocess attempt: start it, feed the job, collect report lines under deadlines."""
 
-    def __init__(self, job: dict, workdir: Path, limits: Limits, mode: str | None):
+    def __init__(self, job: dict, workdir: Path, limits: Limits, mode: str | None, python: str = sys.executable):
         self.limits = limits
         self.ready_at: float | None = None
         self.ended_at: float | None = None
@@ -421,7 +469,7 @@ class _Run:
         self.line_bytes = 0  # size of the last report line yielded
         read_fd, write_fd = os.pipe()
         job = dict(job, fd=write_fd)
-        cmd = [sys.executable, "-I", "-S", str(workdir / "child.py")]
+        cmd = [python, "-I", "-S", str(workdir / "child.py")]
         if mode == "user-namespaces":
             cmd = [*_USERNS_UNSHARE, *cmd]
         elif mode == "namespaces":
@@ -700,7 +748,7 @@ def _clean_output(out) -> dict:
 
 
 def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = None,
-               hidden=(), sealed: bool | None = None) -> SandboxOutcome:
+               hidden=(), sealed: bool | None = None, python: str | os.PathLike | None = None) -> SandboxOutcome:
     """Run student ``cells`` in a sealed subprocess and collect the outputs of ``calls``.
 
     Parameters
@@ -715,6 +763,9 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
     sealed : bool, optional
         Force namespaces on or off (default: on where available; where none are, the run is refused
         unless ``limits.allow_unsealed``).
+    python : path, optional
+        The interpreter of a student environment to run the cells with (default
+        ``$DYNCOURSE_STUDENT_PYTHON``, else the grader's own); see :func:`interpreter`.
 
     Returns
     -------
@@ -726,6 +777,7 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
         When no isolation can be had and running unsealed was not allowed (or sealing was forced).
     """
     limits = limits or Limits()
+    interp = interpreter(python)
     if sealed is None:
         mode = _require_isolation(limits)
     elif sealed:
@@ -753,14 +805,14 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
             workdir.mkdir()
             lib = _stage(workdir)
             job = {
-                "path": [str(lib), *_site_paths()],
+                "path": [str(lib), *interp.site],
                 "preload": ["numpy"],
                 "cells": cells,
                 "skip": sorted(skip, key=lambda ij: (ij[0], -1 if ij[1] is None else ij[1])),
                 "calls": list(pending.values()),
-                "seal": _seal_spec(workdir, hidden, limits, sealed, uid),
+                "seal": _seal_spec(workdir, hidden, limits, sealed, uid, interp),
             }
-            run = _Run(job, workdir, limits, mode)
+            run = _Run(job, workdir, limits, mode, interp.executable)
             finished, stop = False, None
             try:
                 for kind, payload in run.events(budget):
@@ -866,7 +918,8 @@ def _site_paths() -> list[str]:
     return [p for p in dict.fromkeys([paths["purelib"], paths["platlib"]]) if p]
 
 
-def _seal_spec(workdir: Path, hidden, limits: Limits, sealed: bool, uid: int | None) -> dict:
+def _seal_spec(workdir: Path, hidden, limits: Limits, sealed: bool, uid: int | None,
+               interp: Interpreter | None = None) -> dict:
     rlimits = {
         "RLIMIT_CPU": int(limits.cpu_seconds),
         "RLIMIT_AS": int(limits.memory_bytes),
@@ -879,7 +932,7 @@ def _seal_spec(workdir: Path, hidden, limits: Limits, sealed: bool, uid: int | N
         return {"rlimits": rlimits, "scratch": scratch}
     rlimits["RLIMIT_NPROC"] = int(limits.processes)
     return {
-        "hide": _hide_plan(workdir, hidden),
+        "hide": _hide_plan(workdir, hidden, interp),
         "cover_files": [*_top_level_files(), *_setid_programs()],
         "stash": "/run",
         "scratch": scratch,

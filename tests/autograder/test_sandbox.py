@@ -300,3 +300,48 @@ def test_the_unsealed_warning_names_what_is_exposed():
     text = sandbox.unsealed_warning()
     for exposed in ("reference answers", "course.__path__", "ledger", "grades.csv", "gradebook", "network"):
         assert exposed in text
+
+
+STUDENT_PYTHON = PROJECT / ".venv-student" / "bin" / "python"
+
+_IN_STUDENT_ENV = r'''
+def where():
+    found = []
+    for name in ("course", "autograder"):
+        try:
+            __import__(name)
+            found.append("imported")
+        except ImportError as exc:
+            found.append(type(exc).__name__)
+    import dyncourse
+    import numpy
+    return [numpy.__file__, dyncourse.__file__, *found]
+
+
+def pendulum_rhs(t, z, p):
+    import math
+    return [z[1], -p["g"] / p["l"] * math.sin(z[0])]
+'''
+
+
+@needs_namespaces()
+@pytest.mark.skipif(not STUDENT_PYTHON.is_file(), reason="no .venv-student (`make test` builds it)")
+def test_a_student_environment_runs_the_cells(tmp_path):
+    """With ``python=`` the student's code runs in the student environment and sees nothing of the grader's."""
+    rhs = {"exercise": "pendulum_rhs", "function": "pendulum_rhs",
+           "cases": [{"kind": "call", "args": [0.0, {"array": [0.5, 0.1]}, {"dict": {"g": 9.81, "l": 1.0}}],
+                      "options": {}}]}
+    student = run_sealed([_IN_STUDENT_ENV], [_call("where"), rhs], limits=PROBE_LIMITS, python=STUDENT_PYTHON)
+    assert student.boot_error is None and not student.failures, student
+    numpy_file, runtime_file, course_import, autograder_import = (v["s"] for v in out(student, "where"))
+    assert Path(numpy_file).resolve().is_relative_to((PROJECT / ".venv-student").resolve())
+    assert course_import == autograder_import == "ModuleNotFoundError"
+    assert "dyncourse" in runtime_file
+    grader = run_sealed([_IN_STUDENT_ENV], [rhs], limits=PROBE_LIMITS)
+    assert out(student, "pendulum_rhs") == out(grader, "pendulum_rhs")  # same answer either way
+    assert out(student, "pendulum_rhs")[1]["f"] == pytest.approx(-9.81 * math.sin(0.5))
+
+
+def test_an_interpreter_that_cannot_run_is_refused(tmp_path):
+    with pytest.raises(sandbox.SandboxUnavailable, match="cannot be run"):
+        sandbox.interpreter(tmp_path / "no-such-python")

@@ -101,18 +101,30 @@ nbformat.write(nb, {str(out)!r})
     return verdicts
 
 
+ASSIGNMENTS = sorted(p.name for p in (ROOT / "assignments" / "source").iterdir() if p.is_dir())
+
+
+def _sample(student: str, assignment: str) -> Path:
+    return SAMPLES / student / assignment / f"{assignment}.ipynb"
+
+
 @pytest.mark.slow
-def test_released_notebook_in_the_student_env(tmp_path):
+@pytest.mark.parametrize("assignment", ASSIGNMENTS)
+def test_released_notebook_in_the_student_env(assignment, tmp_path):
     """ada's complete answers pass, dee's blank notebook fails, ben's catalogued mistakes are named."""
-    ada = _run_notebook(SAMPLES / "ada" / "00-simulation" / "00-simulation.ipynb", tmp_path / "ada")
-    assert len(ada) == 5 and all(v["error"] is None for v in ada), ada
+    from autograder.registry import by_assignment
+
+    graded = sum(1 for ex in by_assignment(assignment) if ex.arg_names)
+    ada = _run_notebook(_sample("ada", assignment), tmp_path / "ada")
+    assert len(ada) == graded and all(v["error"] is None for v in ada), ada
     assert all("status='passed'" in v["text"] for v in ada), ada
 
-    dee = _run_notebook(SAMPLES / "dee" / "00-simulation" / "00-simulation.ipynb", tmp_path / "dee")
-    assert len(dee) == len(ada) and all(v["ename"] == "CheckFailed" for v in dee), dee
+    dee = _run_notebook(_sample("dee", assignment), tmp_path / "dee")
+    assert len(dee) == graded and all(v["ename"] == "CheckFailed" for v in dee), dee
     assert all("not defined as a function yet" in v["error"] or "NotImplementedError" in v["error"]
                for v in dee), dee
 
-    ben = _run_notebook(SAMPLES / "ben" / "00-simulation" / "00-simulation.ipynb", tmp_path / "ben")
+    ben = _run_notebook(_sample("ben", assignment), tmp_path / "ben")
+    assert len(ben) == graded
     named = [v for v in ben if v["error"] and "known mistake" in v["error"]]
     assert named, ben
