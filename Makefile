@@ -33,7 +33,7 @@ demo: $(STAMP)
 test: $(STAMP) $(STUDENT_STAMP)
 	bash scripts/ensure-chromium.sh
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2  # the two cores: about 12 minutes instead of 20
 
 lab: $(STAMP) $(STUDENT_STAMP)
 	$(BIN)/dyncourse lab --student-env $(STUDENT_VENV)

@@ -200,7 +200,10 @@ def test_pole_damping_is_the_courses_and_control_damp(num, den):
         ref_zeta, ref_wn = damping_from_pole(s)
         assert (zeta, wn) == (pytest.approx(ref_zeta, rel=1e-13, abs=1e-15), pytest.approx(ref_wn, rel=1e-13))
         assert wn == pytest.approx(abs(s), rel=1e-13) and zeta == pytest.approx(-s.real / abs(s), abs=1e-13)
-    # What python-control says of the transfer function itself (poles from the polynomial).
+    # What python-control says of the transfer function itself (poles from the polynomial).  Its damp()
+    # inverts the state matrix, singular with a pole at the origin, so that case is left to the checks above.
+    if np.any(np.abs(np.roots(den)) < 1e-12):
+        return
     wn_tf, zeta_tf, p_tf = control.tf(num, den).damp()
     for s, zeta, wn in r.pole_damping:
         j = int(np.argmin(np.abs(p_tf - s)))
