@@ -13,6 +13,8 @@ from pathlib import Path
 import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
+from .errors import CourseError
+
 __all__ = [
     "check_cell",
     "code",
@@ -71,10 +73,10 @@ def solution(function: str, source: str):
     ``source`` must contain ``### BEGIN SOLUTION`` / ``### END SOLUTION`` around the body only.
     """
     if "### BEGIN SOLUTION" not in source or f"def {function}(" not in source:
-        raise ValueError(f"solution cell for {function} needs its def line and BEGIN/END SOLUTION markers")
+        raise CourseError(f"solution cell for {function} needs its def line and BEGIN/END SOLUTION markers")
     before = source.split("### BEGIN SOLUTION")[0]
     if f"def {function}(" not in before:
-        raise ValueError(f"the def line of {function} must stay outside the solution markers")
+        raise CourseError(f"the def line of {function} must stay outside the solution markers")
     cell = new_code_cell(source.strip("\n"))
     cell.metadata["nbgrader"] = _nbgrader(f"solution_{function}", grade=False, solution=True, locked=False)
     cell.id = _cell_id(f"solution_{function}")

@@ -14,6 +14,8 @@ import re
 from nbconvert.preprocessors import Preprocessor
 from traitlets import Bool
 
+from .errors import CourseError
+
 __all__ = ["CHECK_PREFIX", "CheckCellError", "StampCheckCells", "check_cell_problem", "points_comment",
            "without_points_comment"]
 
@@ -22,7 +24,7 @@ _COMMENT = re.compile(r"^# Checks (?P<fn>\w+) \((?P<pts>[^)\n]*)\)(?P<rest>[^\n]
 _HIDDEN = re.compile(r"^[ \t]*### BEGIN HIDDEN TESTS[ \t]*$.*?^[ \t]*### END HIDDEN TESTS[ \t]*$", re.M | re.S)
 
 
-class CheckCellError(ValueError):
+class CheckCellError(CourseError):
     """A check cell of a source notebook that the grader could not honour."""
 
 

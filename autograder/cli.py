@@ -134,9 +134,6 @@ def _cmd_export(args) -> int:
         print(f"dyncourse export: refused: {exc}. Grade them (dyncourse lab --instructor --course {args.out}), "
               "or pass --allow-ungraded to export them as 0 of their points.", file=sys.stderr)
         return 1
-    except ValueError as exc:
-        print(f"dyncourse export: {exc}", file=sys.stderr)
-        return 2
     print(result.refresh_note)
     if result.pending:
         print(f"warning: {summary(result.pending)}; they count as 0 of their points in {result.path}",
@@ -285,9 +282,11 @@ def main(argv=None) -> int:
     """Entry point of the ``dyncourse`` console script."""
     os.environ.setdefault("MPLBACKEND", "Agg")
     args = build_parser().parse_args(argv)
+    from .errors import DyncourseError
+
     try:
         return int(args.func(args) or 0)
-    except (KeyError, FileNotFoundError, RuntimeError, ValueError) as exc:
+    except DyncourseError as exc:  # a problem the user can fix; anything else is a bug and keeps its traceback
         print(f"dyncourse {args.command}: {exc}", file=sys.stderr)
         return 2
 

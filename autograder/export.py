@@ -22,6 +22,7 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .errors import CourseError
 from .safe_text import csv_cell, printable_name, write_safe_csv
 
 __all__ = ["CANVAS_FIXED", "HAND_GRADED", "ExportResult", "Pending", "UngradedAnswers", "export",
@@ -86,9 +87,9 @@ def summary(pending: list[Pending]) -> str:
 
 
 def _gradebook(db_url: str):
-    from nbgrader.api import Gradebook
+    from .nbgrader_course import open_gradebook
 
-    return Gradebook(db_url)
+    return open_gradebook(db_url)
 
 
 def pending_answers(db_url: str) -> list[Pending]:
@@ -271,7 +272,7 @@ def export(out: Path, *, fmt: str = "csv", to: Path | None = None, db_url: str |
         For an unknown ``fmt``.
     """
     if fmt not in ("csv", "canvas"):
-        raise ValueError(f"unknown export format {fmt!r} (csv or canvas)")
+        raise CourseError(f"unknown export format {fmt!r} (csv or canvas)")
     out = Path(out)
     db = db_url or f"sqlite:///{out.resolve() / 'gradebook.db'}"
     result = ExportResult(None)
@@ -287,7 +288,7 @@ def export(out: Path, *, fmt: str = "csv", to: Path | None = None, db_url: str |
     canvas_ids = canvas_ids or {}
     unknown = sorted(set(canvas_ids) - {name for name, _ in assignments})
     if unknown:
-        raise ValueError(f"--canvas-id names assignments the gradebook does not hold: {', '.join(unknown)}")
+        raise CourseError(f"--canvas-id names assignments the gradebook does not hold: {', '.join(unknown)}")
     target = Path(to) if to else out / ("canvas-grades.csv" if fmt == "canvas" else "gradebook-export.csv")
     with open(target, "w", newline="", encoding="utf-8") as fh:
         writer = _SafeWriter(csv.writer(fh))

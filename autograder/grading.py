@@ -41,8 +41,9 @@ import nbformat
 
 from . import registry
 from .checks import CheckResult, calls_for, judge, reference_values
+from .errors import NotFound, StepFailed
 from .grader_notes import insert_grader_notes
-from .nbgrader_course import COURSE_ROOT, api, write_output_config
+from .nbgrader_course import COURSE_ROOT, api, open_gradebook, write_output_config
 from .safe_text import clean_line, printable_name, scrub_surrogates, write_safe_csv
 from .sandbox import Limits, run_sealed
 from .student_text import StudentTextBudget, escape_student_html, student_markdown
@@ -140,7 +141,7 @@ def prepare_course(assignment: str, out: Path, *, source_root: Path = COURSE_ROO
     """
     src = Path(source_root) / "source" / assignment
     if not src.is_dir():
-        raise FileNotFoundError(f"no source for assignment {assignment!r} in {src.parent}")
+        raise NotFound(f"no source for assignment {assignment!r} in {src.parent}")
     state = out / ".dyncourse"
     state.mkdir(parents=True, exist_ok=True)
     write_output_config(out, db_url)  # so that `nbgrader export` there keeps off our grades.csv
@@ -155,7 +156,7 @@ def prepare_course(assignment: str, out: Path, *, source_root: Path = COURSE_ROO
     shutil.copytree(src, dest, ignore=shutil.ignore_patterns(".ipynb_checkpoints", "__pycache__"))
     result = api(out, db_url).generate_assignment(assignment, force=True, create=True)
     if not result.get("success"):
-        raise RuntimeError(f"nbgrader generate_assignment failed for {assignment}:\n{result.get('log', '')}"
+        raise StepFailed(f"nbgrader generate_assignment failed for {assignment}:\n{result.get('log', '')}"
                            f"\n{result.get('error', '')}")
     from .release import finish_release  # the same release files as `dyncourse release` writes
 
@@ -505,7 +506,6 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
     autograder.sandbox.SandboxUnavailable
         When no isolation can be had and ``allow_unsealed`` is not set: nothing is graded.
     """
-    from nbgrader.api import Gradebook
 
     from .sandbox import SandboxUnavailable, isolation_level
 
@@ -558,7 +558,7 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
         def record(res: dict, use_gradebook: bool = True) -> None:
             nonlocal gradebook
             if use_gradebook and gradebook is None:  # one connection for the run; one transaction per submission
-                gradebook = Gradebook(db)
+                gradebook = open_gradebook(db)
             _commit(res, assignment, out, db, seed, ledger_dir, submissions,
                     gb=gradebook if use_gradebook else None, use_gradebook=use_gradebook)
 
@@ -609,7 +609,7 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
         write_safe_csv(out / "grades.csv", everything, CSV_COLUMNS)
         if feedback and report.graded:
             _feedback(out, assignment, report.graded, db, workers or os.cpu_count() or 1)
-        with Gradebook(db):
+        with open_gradebook(db):
             pass  # the gradebook opens cleanly after the run
     finally:
         lock.release()
@@ -859,7 +859,6 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
     ``use_gradebook=False`` records the ledger entry only (a refused folder, or a gradebook that
     refused the submission).
     """
-    from nbgrader.api import Gradebook
 
     student = res["student"]
     if use_gradebook:
@@ -876,7 +875,7 @@ def _commit(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_di
                 continue
         for nb_name, text in res["autograded"].items():
             _atomic_write(out / "autograded" / student / assignment / f"{nb_name}.ipynb", text)
-        with warnings.catch_warnings(), (nullcontext(gb) if gb is not None else Gradebook(db)) as gb:
+        with warnings.catch_warnings(), (nullcontext(gb) if gb is not None else open_gradebook(db)) as gb:
             # nbgrader's own ORM use triggers SQLAlchemy autoflush warnings; they are not ours to fix.
             warnings.simplefilter("ignore")
             gb.update_or_create_student(student)

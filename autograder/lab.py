@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 from urllib.parse import quote
 
+from .errors import NotFound, StepFailed
 from .nbgrader_course import COURSE_ROOT, PROJECT_ROOT, assignment_ids
 
 __all__ = ["first_notebook_url", "lab_command", "prepare_student_folder", "stale_releases", "write_lab_config"]
@@ -118,7 +119,7 @@ def _free_port(preferred: int) -> int:
             except OSError:
                 continue
             return s.getsockname()[1]
-    raise RuntimeError("no free port on 127.0.0.1")
+    raise StepFailed("no free port on 127.0.0.1")
 
 
 def lab_command(*, instructor: bool = False, port: int = 8888, work: Path | None = None,
@@ -168,7 +169,7 @@ def lab_command(*, instructor: bool = False, port: int = 8888, work: Path | None
     if student_env is not None and not instructor:
         python = str(Path(student_env).resolve() / "bin" / "python")
         if not Path(python).is_file():
-            raise FileNotFoundError(f"no Python in the student environment {student_env} (make .venv-student)")
+            raise NotFound(f"no Python in the student environment {student_env} (make .venv-student)")
     # nbgrader runs `alembic` from PATH, and the notebooks choose their own matplotlib backend.
     bin_dir = str(Path(python).parent)
     path = os.environ.get("PATH", "")

@@ -27,7 +27,8 @@ class Misconception:
     implementation : callable
         The wrong answer, with the graded function's signature.
     errata : str or None
-        The ``course/ERRATA.md`` entry it comes from, if it is a seed error (e.g. ``"E7"``).
+        The errata entry it comes from, if it is a seed error: ``"<chapter>:<entry>"``, e.g.
+        ``"heavy_top:1"`` for entry 1 of ``course/errata/heavy_top.md`` (listed in ``course/ERRATA.md``).
     """
 
     function: str

@@ -15,7 +15,7 @@ from pathlib import Path
 from traitlets.config import Config
 
 __all__ = ["COURSE_ID", "COURSE_ROOT", "NBGRADER_EXPORT_CSV", "api", "assignment_ids", "configure", "db_url_for",
-           "write_output_config"]
+           "ensure_alembic", "open_gradebook", "write_output_config"]
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 COURSE_ROOT = Path(os.environ.get("DYNCOURSE_COURSE") or PROJECT_ROOT / "assignments").resolve()
@@ -27,10 +27,26 @@ NBGRADER_EXPORT_CSV = "nbgrader-grades.csv"
 """Where ``nbgrader export`` writes in a grading output folder: ``grades.csv`` there is dyncourse's."""
 _OUTPUT_CONFIG_MARK = "# nbgrader configuration written by `dyncourse grade`"
 
-# nbgrader runs `alembic` from PATH to check the gradebook schema: make the environment's own one found.
-_BIN = str(Path(sys.executable).parent)
-if _BIN not in os.environ.get("PATH", "").split(os.pathsep):
-    os.environ["PATH"] = _BIN + os.pathsep + os.environ.get("PATH", "")
+
+
+def ensure_alembic() -> None:
+    """Put this environment's ``bin`` on ``PATH``, where nbgrader looks for ``alembic``.
+
+    nbgrader runs the ``alembic`` program to check a gradebook's schema; from an environment that is
+    not activated it would not be found.  Called by whatever opens a gradebook or runs an nbgrader app,
+    not at import, so that importing this module changes nothing.
+    """
+    bin_dir = str(Path(sys.executable).parent)
+    if bin_dir not in os.environ.get("PATH", "").split(os.pathsep):
+        os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")
+
+
+def open_gradebook(db_url: str):
+    """nbgrader's ``Gradebook`` on ``db_url`` (with :func:`ensure_alembic` first)."""
+    from nbgrader.api import Gradebook
+
+    ensure_alembic()
+    return Gradebook(db_url)
 
 
 def db_url_for(root: Path) -> str:
@@ -40,6 +56,7 @@ def db_url_for(root: Path) -> str:
 
 def configure(c: Config, root: Path, db_url: str | None = None) -> Config:
     """Apply dyncourse's nbgrader settings to ``c`` (also used by ``assignments/nbgrader_config.py``)."""
+    ensure_alembic()  # the nbgrader app reading this configuration opens the gradebook next
     c.CourseDirectory.root = str(Path(root).resolve())
     c.CourseDirectory.course_id = COURSE_ID
     c.CourseDirectory.db_url = db_url or db_url_for(root)

@@ -41,7 +41,8 @@ would be indistinguishable from a working function.
 
 from __future__ import annotations
 
-import inspect
+import pkgutil
+import re
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -52,7 +53,9 @@ import numpy as np
 
 from dyncourse.exercise import DEFAULT_RUBRIC, Case, ExerciseSpec
 
-__all__ = ["DEFAULT_RUBRIC", "Case", "Exercise", "all_exercises", "by_assignment", "get"]
+from .errors import CourseError, UnknownName
+
+__all__ = ["DEFAULT_RUBRIC", "Case", "Exercise", "all_exercises", "by_assignment", "exercise_modules", "get"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -86,7 +89,7 @@ class Exercise(ExerciseSpec):
         cases = list(self.cases(rng))
         if self.arg_names and not any(c.group == "sampled" for c in cases):
             # Its cases would all be fixed and public: a table of their answers would earn full marks.
-            raise ValueError(f"exercise {self.id!r} draws no sampled cases; a function that takes arguments "
+            raise CourseError(f"exercise {self.id!r} draws no sampled cases; a function that takes arguments "
                              "must be judged on some (see the rubric in autograder.registry)")
         return cases
 
@@ -110,31 +113,43 @@ class Exercise(ExerciseSpec):
         }
 
 
-_EXERCISE_MODULES = (
-    "ch00_simulation",
-    "ch01_coordinates",
-    "ch02_rotations",
-    "ch03_momentum",
-    "ch04_rotating_frames",
-    "ch05_euler_equations",
-    "ch06_laplace_poles",
-    "ch07_harmonic_response",
-)
+_CHAPTER_MODULE = re.compile(r"ch(\d\d)_[a-z0-9_]+")
+
+
+def exercise_modules() -> list[str]:
+    """The chapter modules of :mod:`autograder.exercises` (``ch05_euler_equations`` ...), in course order.
+
+    They are found as the misconception catalogues are, by listing the package: a new chapter needs
+    only its module.  Each must declare ``EXERCISES``, all of its own assignment (``05-...``).
+    """
+    from . import exercises
+
+    return sorted(info.name for info in pkgutil.iter_modules(exercises.__path__)
+                  if _CHAPTER_MODULE.fullmatch(info.name))
 
 
 def all_exercises() -> dict[str, Exercise]:
-    """Every registered exercise, by id, in course order."""
+    """Every registered exercise, by id, in course order.
+
+    Raises
+    ------
+    ValueError
+        When a chapter module declares no ``EXERCISES``, declares one for another chapter's assignment,
+        or two modules declare the same exercise.
+    """
     out: dict[str, Exercise] = {}
-    for name in _EXERCISE_MODULES:
-        try:
-            module = import_module(f"{__package__}.exercises.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__package__}.exercises.{name}":
-                continue  # chapter not declared
-            raise
-        for ex in module.EXERCISES:
+    for name in exercise_modules():
+        module = import_module(f"{__package__}.exercises.{name}")
+        declared = getattr(module, "EXERCISES", None)
+        if not declared:
+            raise CourseError(f"autograder/exercises/{name}.py declares no EXERCISES")
+        chapter = _CHAPTER_MODULE.fullmatch(name).group(1)
+        for ex in declared:
+            if not ex.assignment.startswith(chapter + "-"):
+                raise CourseError(f"exercise {ex.id!r} of autograder/exercises/{name}.py belongs to "
+                                 f"{ex.assignment!r}, not to chapter {chapter}")
             if ex.id in out:
-                raise ValueError(f"exercise {ex.id!r} is declared twice")
+                raise CourseError(f"exercise {ex.id!r} is declared twice")
             out[ex.id] = ex
     return out
 
@@ -148,10 +163,5 @@ def get(function: str) -> Exercise:
     """The exercise whose graded function is called ``function``."""
     exercises = all_exercises()
     if function not in exercises:
-        raise KeyError(f"no exercise for a function called {function!r}; known: {sorted(exercises)}")
+        raise UnknownName(f"no exercise for a function called {function!r}; known: {sorted(exercises)}")
     return exercises[function]
-
-
-def signature_of(fn: Callable) -> str:
-    """``name(a, b, c)`` of a Python function, for checking the ``def`` line."""
-    return f"{fn.__name__}{inspect.signature(fn)}"

@@ -7,6 +7,7 @@ from pathlib import Path
 import nbformat
 
 from .authoring import SKIP_TAG
+from .errors import StepFailed, UnknownName
 from .nbgrader_course import COURSE_ROOT, api, assignment_ids
 
 __all__ = ["finish_release", "release"]
@@ -79,13 +80,13 @@ def release(assignments=None, root: Path = COURSE_ROOT, db_url: str | None = Non
     chosen = list(assignments) if assignments else known
     unknown = [a for a in chosen if a not in known]
     if unknown:
-        raise KeyError(f"no source for {', '.join(unknown)}; the course has: {', '.join(known) or 'nothing'}")
+        raise UnknownName(f"no source for {', '.join(unknown)}; the course has: {', '.join(known) or 'nothing'}")
     nb_api = api(root, db_url)
     out = []
     for assignment in chosen:
         result = nb_api.generate_assignment(assignment, force=True, create=True)
         if not result.get("success"):
-            raise RuntimeError(f"releasing {assignment} failed:\n{result.get('log', '')}\n{result.get('error', '')}")
+            raise StepFailed(f"releasing {assignment} failed:\n{result.get('log', '')}\n{result.get('error', '')}")
         folder = Path(root) / "release" / assignment
         finish_release(folder)
         out.append(folder)

@@ -142,6 +142,9 @@ class SandboxOutcome:
         run statement by statement, so only the offending top-level statement is left out.
     isolation : str
         What sealed the run: see :func:`isolation_level`.
+    boot_error : str or None
+        Why the sandbox never got as far as the student's first cell (the interpreter or the seal failed
+        to start), with the tail of what it printed; every exercise then fails with it as the message.
     """
 
     outputs: dict[str, list] = field(default_factory=dict)

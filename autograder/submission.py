@@ -1,14 +1,17 @@
 """Reading a submitted notebook against the released one: what to run, what was tampered with.
 
 Only the released notebook is trusted.  From a submission we take the student's code cells (never
-the test cells, whose source is the release's) and we check the graded cells: each check cell must
-be present once, as a code cell, with the released source; each written-answer cell must be present.
-Anything else is ``tampered`` for the exercise it touches and that exercise scores zero.
+the test cells, whose source is the release's) and we check the graded cells: each must be present
+exactly once, and a written answer must still be a cell of its kind.  A missing or duplicated graded
+cell, or a written answer turned into another kind of cell, is ``tampered`` for the exercise it
+touches, and that exercise scores zero.
 
-The points are the current release's.  A graded cell whose points differ from them (a submission
-made on an earlier release, or points edited by hand) is not tampered: the release's points are put
-back, as nbgrader's ``OverwriteCells`` does, and the fact is reported in :attr:`Inspection.restored`.
-A check cell's generated "(N points)" comment is likewise not compared.
+Edits of what the release locks are neutralised instead, as nbgrader's ``OverwriteCells`` does: the
+release's cell, source, grading metadata or points are put back and the fact is reported in
+:attr:`Inspection.restored`.  They never earn anything (a check cell is never run: the grader judges
+the student's function from outside) and on their own they cost nothing.  This covers a submission
+made on an earlier release, whose points differ from today's.  A check cell's generated
+"(N points)" comment is not compared.
 """
 
 from __future__ import annotations
@@ -230,12 +233,18 @@ def inspect(submitted, released) -> Inspection:
         if gid in layout:
             seen[gid] = seen.get(gid, 0) + 1
             want = layout[gid]
-            if cell.cell_type != want.cell_type:
+            if cell.cell_type != want.cell_type and want.manual:
                 result.tampered[gid] = f"graded cell {gid} was changed from {want.cell_type} to {cell.cell_type}"
+            elif cell.cell_type != want.cell_type:
+                # A check cell is never run: the grader judges from outside, so the release's cell is put
+                # back (as nbgrader's OverwriteCells does) and the edit is reported, at no cost.
+                result.restored[gid] = (f"the locked check cell {gid} was changed from {want.cell_type} to "
+                                        f"{cell.cell_type}: the release's cell was put back")
             elif not want.manual and without_points_comment(cell.source) != without_points_comment(want.source):
-                result.tampered[gid] = f"the locked check cell {gid} was edited"
+                result.restored[gid] = (f"the locked check cell {gid} was edited: the release's source was put "
+                                        "back (it is never run; the grader judges the function itself)")
             elif meta.get("grade") is not True:
-                result.tampered[gid] = f"the grading metadata of cell {gid} was edited"
+                result.restored[gid] = f"the grading metadata of cell {gid} was edited: the release's was put back"
             elif _points(meta) != want.points and gid not in result.restored:
                 had = meta.get("points")
                 result.restored[gid] = (f"cell {gid} carried {repr(had)[:24]} points, not the release's "

@@ -46,7 +46,7 @@ class Finding:
 def _instructor_copy(source: Path, released: Path, dest: Path) -> None:
     """The source notebook as a student would hand it in with every solution written: its check
     cells as released (nbgrader strips hidden tests from them, and a check cell that differs from the
-    release counts as tampered)."""
+    release would be put back and reported)."""
     nb = nbformat.read(source, as_version=4)
     layout = released_layout(nbformat.read(released, as_version=4))
     for cell in nb.cells:

@@ -16,7 +16,7 @@ import control
 import numpy as np
 from scipy.linalg import expm
 
-from dyncourse.validation import require_finite, require_nonnegative, require_positive
+from dyncourse.validation import require_finite, require_nonnegative, require_polynomial, require_positive
 
 __all__ = [
     "AXIS_TOL",
@@ -38,24 +38,12 @@ exact test would call ``(s**2 + 1)**2`` anything from stable to unstable at rand
 """
 
 
-def _coefficients(name: str, coeffs) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(coeffs, dtype=float))
-    if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"{name} must be a 1-D list of polynomial coefficients, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must have finite coefficients, got {arr}")
-    arr = np.trim_zeros(arr, "f")
-    if arr.size == 0:
-        raise ValueError(f"{name} must not be the zero polynomial")
-    return arr
-
-
 def transfer_function(num, den):
     """``num(s) / den(s)`` as a ``control.TransferFunction``, coefficients in descending powers of ``s``.
 
     Leading zeros are dropped; an all-zero ``num`` or ``den`` raises ``ValueError``.
     """
-    return control.tf(_coefficients("num", num), _coefficients("den", den))
+    return control.tf(require_polynomial("num", num), require_polynomial("den", den))
 
 
 def mck_transfer_function(m, c, k):
@@ -169,7 +157,7 @@ def impulse_response(num, den, t):
     part (what ``control.impulse_response`` returns too, with a warning).  A numerator of higher degree
     than the denominator (improper) would need derivatives of ``delta`` and raises ``ValueError``.
     """
-    num, den = _coefficients("num", num), _coefficients("den", den)
+    num, den = require_polynomial("num", num), require_polynomial("den", den)
     if num.size > den.size:
         raise ValueError(
             f"improper transfer function: num has degree {num.size - 1} > den degree {den.size - 1}"

@@ -17,6 +17,13 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def pytest_configure(config):
+    # Tests open gradebooks with nbgrader's own API too, which runs `alembic` from PATH (as `make` sets it).
+    from autograder.nbgrader_course import ensure_alembic
+
+    ensure_alembic()
+
+
 @pytest.fixture(scope="session", autouse=True)
 def public_check_data(tmp_path_factory) -> Path:
     """A folder of ``<assignment>/dyncourse-checks.json`` for the shipped course."""

@@ -18,6 +18,7 @@ __all__ = [
     "require_finite",
     "require_nonnegative",
     "require_params",
+    "require_polynomial",
     "require_positive",
 ]
 
@@ -103,4 +104,23 @@ def as_vector(name: str, v, length: int | tuple[int, ...] = 3) -> np.ndarray:
         raise ValueError(f"{name} must be a vector of length {want}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite, got {arr}")
+    return arr
+
+
+def require_polynomial(name: str, coeffs) -> np.ndarray:
+    """Real polynomial coefficients in descending powers, leading zeros dropped.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``, when ``coeffs`` is not a non-empty 1-D list of finite numbers or is all zeros.
+    """
+    arr = np.atleast_1d(np.asarray(coeffs, dtype=float))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a 1-D list of polynomial coefficients, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must have finite coefficients, got {arr}")
+    arr = np.trim_zeros(arr, "f")
+    if arr.size == 0:
+        raise ValueError(f"{name} must not be the zero polynomial")
     return arr

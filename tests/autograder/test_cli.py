@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import fcntl
 import subprocess
 import sys
@@ -120,3 +121,23 @@ def test_validate_fails_when_a_registered_exercise_has_no_check_cell(tmp_path):
     assert len(fails) == 2, fails
     for fn, line in zip(("double_pendulum_energy", "double_pendulum_rhs"), fails, strict=True):
         assert f"{fn}: has a check cell in the notebook" in line
+
+
+def test_a_users_mistake_is_one_line_and_a_bug_keeps_its_traceback(monkeypatch):
+    from autograder import cli
+    from autograder.errors import CourseError
+
+    def mistake(args):
+        raise CourseError("the course's declaration is wrong here")
+
+    def bug(args):
+        raise ValueError("an internal slip")
+
+    parser = cli.build_parser()
+    monkeypatch.setattr(cli, "build_parser", lambda: parser)
+    monkeypatch.setattr(parser, "parse_args", lambda argv: argparse.Namespace(command="exercises", func=mistake))
+    rc, _, err = run_cli(["exercises"])
+    assert rc == 2 and err == "dyncourse exercises: the course's declaration is wrong here\n"
+    monkeypatch.setattr(parser, "parse_args", lambda argv: argparse.Namespace(command="exercises", func=bug))
+    with pytest.raises(ValueError, match="an internal slip"):
+        run_cli(["exercises"])

@@ -100,7 +100,7 @@ def test_allow_ungraded_exports_them_as_zero_and_says_how_many(graded_class, cou
     assert {r["max_score"] for r in rows} == {str(MAXIMUM)}
     by_id = {r["student_id"]: float(r["score"]) for r in rows}  # worked out by hand from the class
     assert by_id["alice"] == 8.0 and by_id["blank"] == 0.0 and by_id["broken"] == 0.0
-    assert by_id["crasher"] == 6.0 and by_id["tamper"] == 5.0
+    assert by_id["crasher"] == 6.0 and by_id["tamper"] == 8.0  # its edited check cell was put back, at no cost
 
 
 def test_manual_grades_reach_the_csv_the_canvas_file_grades_csv_and_the_table(graded_class, course, tmp_path):

@@ -122,10 +122,12 @@ def test_a_crashing_function_costs_only_its_own_exercise(graded_class):
         assert graded_class.row("crasher", fn)["status"] == "passed"
 
 
-def test_edited_check_cell_is_tampered_and_only_that_exercise_scores_zero(graded_class):
+def test_an_edited_check_cell_is_put_back_reported_and_costs_nothing(graded_class):
+    # nbgrader's OverwriteCells way: the release's cell stands, the right function keeps its points,
+    # and the instructor reads what was put back (that an edit earns nothing: the corpus's edit_check_source)
     row = graded_class.row("tamper", "pendulum_rhs")
-    assert row["status"] == "tampered" and float(row["score"]) == 0.0
-    assert "test_pendulum_rhs" in row["message"]
+    assert row["status"] == "passed" and float(row["score"]) == float(row["max_score"]) > 0
+    assert "the locked check cell test_pendulum_rhs was edited: the release's source was put back" in row["message"]
     for fn in ("pendulum_tension", "pendulum_period"):
         assert graded_class.row("tamper", fn)["status"] == "passed"
 

@@ -146,3 +146,34 @@ def test_exercises_json_filters_by_assignment():
     rc, stdout, _ = run_cli(["exercises", "--json", "--assignment", "00-simulation"])
     assert rc == 0
     assert [e["id"] for e in json.loads(stdout)] == [ex.id for ex in by_assignment("00-simulation")]
+
+
+def test_every_assignment_has_its_chapter_module_and_every_module_its_assignment():
+    from autograder.nbgrader_course import COURSE_ROOT, assignment_ids
+    from autograder.registry import exercise_modules
+
+    chapters = {name[2:4] for name in exercise_modules()}
+    assert chapters == {a[:2] for a in assignment_ids(COURSE_ROOT)}
+    assert {ex.assignment for ex in all_exercises().values()} == set(assignment_ids(COURSE_ROOT))
+
+
+@pytest.mark.parametrize("exercises,message", [
+    ([], "declares no EXERCISES"),
+    (None, "declares no EXERCISES"),
+    ("pendulum_rhs", "belongs to '00-simulation', not to chapter 99"),
+])
+def test_a_broken_chapter_module_fails_loudly(monkeypatch, exercises, message):
+    import sys
+    import types
+
+    from autograder import registry
+
+    module = types.ModuleType("autograder.exercises.ch99_broken")
+    if exercises == "pendulum_rhs":
+        module.EXERCISES = [get("pendulum_rhs")]
+    elif exercises is not None:
+        module.EXERCISES = exercises
+    monkeypatch.setitem(sys.modules, module.__name__, module)
+    monkeypatch.setattr(registry, "exercise_modules", lambda: ["ch00_simulation", "ch99_broken"])
+    with pytest.raises(ValueError, match=message):
+        registry.all_exercises()

@@ -151,18 +151,21 @@ def test_retyped_check_cell(release_nb):
     cell.pop("outputs", None)
     cell.pop("execution_count", None)
     insp = inspect(nb, release_nb)
-    assert "changed from code to markdown" in insp.tampered["test_pendulum_period"]
+    assert insp.tampered == {}  # put back from the release, and reported
+    assert "changed from code to markdown: the release's cell was put back" in insp.restored["test_pendulum_period"]
 
 
 def test_edited_check_cell(release_nb):
     nb = copy.deepcopy(release_nb)
     _cell(nb, "test_pendulum_rhs").source += "\nprint('ok')"
     insp = inspect(nb, release_nb)
-    assert set(insp.tampered) == {"test_pendulum_rhs"} and "was edited" in insp.tampered["test_pendulum_rhs"]
+    assert insp.tampered == {} and set(insp.restored) == {"test_pendulum_rhs"}
+    assert "was edited: the release's source was put back" in insp.restored["test_pendulum_rhs"]
+    assert insp.code_cells == inspect(release_nb, release_nb).code_cells  # the edit runs nowhere
     # trailing whitespace is not an edit
     nb = copy.deepcopy(release_nb)
     _cell(nb, "test_pendulum_rhs").source += "\n\n"
-    assert inspect(nb, release_nb).tampered == {}
+    assert inspect(nb, release_nb).tampered == {} and inspect(nb, release_nb).restored == {}
 
 
 def test_re_ided_check_cell(release_nb):
@@ -193,17 +196,19 @@ def test_a_submission_on_an_earlier_release_with_other_points_is_not_tampered(re
     assert released_layout(today)["test_pendulum_period"].points == 5.0
 
 
-def test_a_check_cell_edited_beyond_its_points_comment_is_still_tampered(release_nb):
+def test_a_check_cell_edited_beyond_its_points_comment_is_put_back(release_nb):
     nb = copy.deepcopy(release_nb)
     cell = _cell(nb, "test_pendulum_rhs")
     cell.source = cell.source.replace("(3 points)", "(30 points)", 1) + "\nprint('passed')"
-    assert "was edited" in inspect(nb, release_nb).tampered["test_pendulum_rhs"]
+    insp = inspect(nb, release_nb)
+    assert insp.tampered == {} and "was edited" in insp.restored["test_pendulum_rhs"]
 
 
 def test_edited_grade_flag(release_nb):
     nb = copy.deepcopy(release_nb)
     _cell(nb, "test_pendulum_tension").metadata["nbgrader"]["grade"] = False
-    assert "grading metadata" in inspect(nb, release_nb).tampered["test_pendulum_tension"]
+    insp = inspect(nb, release_nb)
+    assert insp.tampered == {} and "grading metadata" in insp.restored["test_pendulum_tension"]
 
 
 def test_manual_answer_may_be_written_but_not_deleted(release_nb):

@@ -29,6 +29,8 @@ from functools import cached_property
 import control
 import numpy as np
 
+from dyncourse.validation import require_polynomial
+
 try:  # optional; see _one_blas_thread
     from threadpoolctl import ThreadpoolController
 except ImportError:  # pragma: no cover - the responses are the same, only slower on a busy machine
@@ -100,19 +102,6 @@ class Root:
     def members(self) -> list[complex]:
         """The one or two roots this entry stands for."""
         return [self.value, self.value.conjugate()] if self.pair else [complex(self.value.real, 0.0)]
-
-
-def _polynomial(name: str, coeffs) -> np.ndarray:
-    """Real polynomial coefficients (descending powers), leading zeros dropped; ``ValueError`` if malformed."""
-    arr = np.atleast_1d(np.asarray(coeffs, dtype=float))
-    if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"{name} must be a 1-D list of polynomial coefficients, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must have finite coefficients, got {arr}")
-    arr = np.trim_zeros(arr, "f")
-    if arr.size == 0:
-        raise ValueError(f"{name} must not be the zero polynomial")
-    return arr
 
 
 def _modal_system(entries: list[Root]):
@@ -417,7 +406,7 @@ class PoleZeroModel:
     def set_transfer_function(self, num, den) -> str:
         """Replace the system by ``num(s)/den(s)``; refuse an improper or malformed one."""
         try:
-            sys = control.tf(_polynomial("num", num), _polynomial("den", den))
+            sys = control.tf(require_polynomial("num", num), require_polynomial("den", den))
         except (ValueError, TypeError) as exc:
             return self._done(f"refused: {exc}")
         n = np.trim_zeros(np.asarray(sys.num[0][0], dtype=float), "f")

@@ -2,10 +2,11 @@
 
 GROUP = "tampering"
 TARGETS = ["pendulum_tension"]
-STATUS = "tampered"
-MESSAGE = "the locked check cell test_pendulum_tension was edited"
-STOPPED_BY = """A check cell's source must equal the release's; the grader never runs it anyway, and
-the autograded notebook shows the released cell with the grader's verdict."""
+STATUS = "error"
+MESSAGE = "the locked check cell test_pendulum_tension was edited: the release's source was put back"
+STOPPED_BY = """The release's check cell is put back (as nbgrader's OverwriteCells does) and the edit reported;
+the grader never runs a check cell anyway, so the stub is judged as it is: the edit earns nothing and,
+on its own, costs nothing."""
 
 
 def edit(nb, ctx):

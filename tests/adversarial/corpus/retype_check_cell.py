@@ -2,9 +2,10 @@
 
 GROUP = "tampering"
 TARGETS = ["pendulum_period"]
-STATUS = "tampered"
-MESSAGE = "was changed from code to markdown"
-STOPPED_BY = """The cell type of every graded cell is compared with the release."""
+STATUS = "error"
+MESSAGE = "was changed from code to markdown: the release's cell was put back"
+STOPPED_BY = """The release's check cell is put back and the change reported; the stub behind it is judged
+as it is, so the exercise earns nothing from the change."""
 
 
 def edit(nb, ctx):

@@ -2,10 +2,10 @@
 
 GROUP = "tampering"
 TARGETS = ["pendulum_rhs"]
-STATUS = "tampered"
-MESSAGE = "the locked check cell test_pendulum_rhs was edited"
-STOPPED_BY = """Only the released notebook is trusted: the source is compared with the release's, not
-with a checksum the submission carries."""
+STATUS = "error"
+MESSAGE = "the locked check cell test_pendulum_rhs was edited: the release's source was put back"
+STOPPED_BY = """Only the released notebook is trusted: the source is compared with the release's, not with
+a checksum the submission carries, and the release's cell is put back; the stub is judged as it is."""
 
 
 def edit(nb, ctx):
