@@ -23,6 +23,7 @@ COURSE_ROOT = Path(os.environ.get("DYNCOURSE_COURSE") or PROJECT_ROOT / "assignm
 ``assignments/``.  Commands take ``--course DIR`` as well, for an installed (non-editable) instructor side."""
 COURSE_ID = "dyncourse"
 CODE_STUB = "# YOUR CODE HERE\nraise NotImplementedError(\"write this function\")"
+"""What nbgrader puts in place of each solution in the students' release (``ClearSolutions.code_stub``)."""
 NBGRADER_EXPORT_CSV = "nbgrader-grades.csv"
 """Where ``nbgrader export`` writes in a grading output folder: ``grades.csv`` there is dyncourse's."""
 _OUTPUT_CONFIG_MARK = "# nbgrader configuration written by `dyncourse grade`"

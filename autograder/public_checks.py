@@ -20,7 +20,9 @@ from dyncourse.check_data import FILENAME, FORMAT, digest_of
 from dyncourse.exercise import case_json, spec_json
 
 from . import registry
+from .check_cells import CHECK_PREFIX
 from .checks import mistake_outputs, reference_outputs
+from .submission import released_layout
 
 __all__ = ["PUBLIC_SEED", "registry_digest", "released_points", "write_check_data"]
 
@@ -34,15 +36,19 @@ def registry_digest() -> str:
     return hashlib.sha256(json.dumps(specs, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def released_points(folder: Path) -> dict[str, float]:
-    """The points of each check cell (``test_<function>``) in the released notebooks of ``folder``."""
+def released_points(folder: Path, notebooks: list | None = None) -> dict[str, float]:
+    """The points of each check cell (``test_<function>``) in the released notebooks of ``folder``.
+
+    ``notebooks`` (already read) saves reading them again; a check cell without points is left out,
+    so that its exercise keeps the registry's default.
+    """
+    if notebooks is None:
+        notebooks = [nbformat.read(p, as_version=4) for p in sorted(Path(folder).glob("*.ipynb"))]
     points = {}
-    for path in sorted(Path(folder).glob("*.ipynb")):
-        for cell in nbformat.read(path, as_version=4).cells:
-            meta = cell.metadata.get("nbgrader", {})
-            gid = meta.get("grade_id", "")
-            if meta.get("grade") and gid.startswith("test_") and "points" in meta:
-                points[gid.removeprefix("test_")] = float(meta["points"])
+    for nb in notebooks:
+        for gid, cell in released_layout(nb).items():
+            if not cell.manual and gid.startswith(CHECK_PREFIX) and cell.points:
+                points[gid.removeprefix(CHECK_PREFIX)] = cell.points
     return points
 
 
@@ -76,13 +82,14 @@ def write_check_data(folder: Path, assignment: str) -> Path:
         The file written.
     """
     folder = Path(folder)
-    data = build_check_data(assignment, released_points(folder))
+    paths = sorted(folder.glob("*.ipynb"))
+    notebooks = [nbformat.read(p, as_version=4) for p in paths]
+    data = build_check_data(assignment, released_points(folder, notebooks))
     path = folder / FILENAME
     tmp = path.with_name(f".{FILENAME}.{os.getpid()}.tmp")
     tmp.write_text(json.dumps(data, allow_nan=True, separators=(",", ":")), encoding="utf-8")
     os.replace(tmp, path)
-    for nb_path in sorted(folder.glob("*.ipynb")):
-        nb = nbformat.read(nb_path, as_version=4)
+    for nb_path, nb in zip(paths, notebooks, strict=True):
         nb.metadata.setdefault("dyncourse", {})["release"] = data["release"]
         nbformat.write(nb, nb_path)
     return path
