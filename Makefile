@@ -10,7 +10,7 @@ STUDENT_STAMP := $(STUDENT_VENV)/.installed
 RUNTIME_FILES := $(shell find runtime -type f \( -name '*.py' -o -name '*.toml' -o -name '*.js' -o -name '*.css' \) -not -path '*/build/*' 2>/dev/null)
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: demo test lab lint bench clean
+.PHONY: demo test lab hub lint bench clean
 
 $(STAMP): pyproject.toml runtime/pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -32,11 +32,16 @@ demo: $(STAMP)
 
 test: $(STAMP) $(STUDENT_STAMP)
 	bash scripts/ensure-chromium.sh
+	bash scripts/ensure-hub.sh $(VENV) $(STUDENT_VENV)
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -n 2  # the two cores: about 12 minutes instead of 20
 
 lab: $(STAMP) $(STUDENT_STAMP)
 	$(BIN)/dyncourse lab --student-env $(STUDENT_VENV)
+
+hub: $(STAMP) $(STUDENT_STAMP)
+	bash scripts/ensure-hub.sh $(VENV) $(STUDENT_VENV)
+	$(BIN)/dyncourse hub start --student-env $(STUDENT_VENV) $(if $(INSTRUCTOR),--instructor $(INSTRUCTOR))  # as root
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

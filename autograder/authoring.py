@@ -1,4 +1,4 @@
-"""Building nbgrader cells: solution, check, written-answer and plain cells with the right metadata.
+"""Writing source notebooks: nbgrader solution, check, written-answer and plain cells, and the file itself.
 
 Used to write the course's source notebooks and, in the tests, notebooks made on the fly.  Cell
 ids are derived from the content's role so that rewriting a notebook gives the same file.

@@ -4,7 +4,7 @@ The points of an auto-graded exercise are the instructor's, set in the source no
 metadata (``points`` of the check cell ``test_<function>``, as create-assignment writes it).  At release
 :class:`StampCheckCells` writes the check cell's "# Checks f (N points)" comment from that metadata, and
 refuses a check cell that holds more than its check call: the sealed grader never runs a check cell's
-code, so an ``assert`` typed there would be silently ignored.
+code, so an ``assert`` typed there, in a hidden-test region or not, would be silently ignored.
 """
 
 from __future__ import annotations
@@ -45,8 +45,9 @@ def check_cell_problem(cell) -> str | None:
     """Why the check cell ``cell`` cannot be released as it is, or ``None`` when it can.
 
     A check cell holds ``from dyncourse import check`` and ``check("f", f)``, and besides
-    them only comments (its generated points comment among them) and nbgrader's hidden-test region;
-    its points are positive.
+    them only comments (its generated points comment among them, and comments in an nbgrader
+    hidden-test region); its points are positive.  A hidden test is code the grader would ignore like any
+    other: the sealed grader judges by the exercise's declaration and never runs a check cell.
     """
     meta = cell.metadata.get("nbgrader", {})
     gid = meta.get("grade_id", "")
@@ -57,10 +58,13 @@ def check_cell_problem(cell) -> str | None:
         return f"{where} has points {points!r}; set a positive number in its nbgrader metadata"
     allowed = {"from dyncourse import check", f'check("{function}", {function})',
                f"check('{function}', {function})"}
-    body = _HIDDEN.sub("", cell.source)
-    # comments run nowhere and cost nothing; any other statement would be silently ignored by the grader
-    extra = [line for line in body.split("\n")
+    body, hidden = cell.source, "\n".join(m.group(0) for m in _HIDDEN.finditer(cell.source))
+    # comments run nowhere and cost nothing; any other statement would be silently ignored by the grader,
+    # a hidden test as well: nbgrader strips the region from the release and the grader never runs it
+    extra = [line for line in _HIDDEN.sub("", body).split("\n")
              if line.strip() and not line.strip().startswith("#") and line.strip() not in allowed]
+    extra += [f"in its hidden-test region: {line.strip()}" for line in hidden.split("\n")
+              if line.strip() and not line.strip().startswith("#")]
     if f'check("{function}", {function})' not in body and f"check('{function}', {function})" not in body:
         extra.insert(0, f'(the call check("{function}", {function}) is missing)')
     if extra:

@@ -98,7 +98,7 @@ def _cmd_grade(args) -> int:
 
 
 def _cmd_feedback(args) -> int:
-    from .grading import FEEDBACK_SECONDS, _feedback
+    from .grading.feedback import FEEDBACK_SECONDS, write_feedback
     from .nbgrader_course import db_url_for
     from .safe_text import clean_line, printable_name
 
@@ -107,8 +107,8 @@ def _cmd_feedback(args) -> int:
     if students is None:
         folder = out / "autograded"
         students = sorted(p.name for p in folder.iterdir() if (p / args.assignment).is_dir()) if folder.is_dir() else []
-    results = _feedback(out, args.assignment, students, args.db or db_url_for(out), args.workers or os.cpu_count() or 1,
-                        seconds_per_notebook=args.timeout or FEEDBACK_SECONDS)
+    results = write_feedback(out, args.assignment, students, args.db or db_url_for(out),
+                             args.workers or os.cpu_count() or 1, seconds_per_notebook=args.timeout or FEEDBACK_SECONDS)
     for student, ok, error in results:
         print(f"{printable_name(student)}: "
               + ("feedback written" if ok else f"FAILED, no feedback written: {clean_line(error.strip()[-300:])}"))
@@ -275,6 +275,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "demo-output"), metavar="DIR")
     p.add_argument("--workers", type=int, default=None, metavar="N")
     p.set_defaults(func=_cmd_demo)
+
+    from .hub.commands import add_commands  # `hub` (start, roster, release, feedback) and `collect`
+
+    add_commands(sub)
     return parser
 
 

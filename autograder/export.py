@@ -116,9 +116,11 @@ def _scores(db_url: str):
             row = {}
             for name, _ in assignments:
                 try:
-                    row[name] = float(gb.find_submission(name, student.id).score)
+                    sub = gb.find_submission(name, student.id)
                 except MissingEntry:
                     continue
+                # less nbgrader's late penalty, as `nbgrader export` takes it off
+                row[name] = max(0.0, float(sub.score) - float(sub.late_submission_penalty or 0))
             roster = {k: getattr(student, k) or "" for k in ("id", "first_name", "last_name", "email",
                                                                "lms_user_id")}
             table.append((roster, row))

@@ -110,7 +110,8 @@ def write_output_config(out: Path, db_url: str | None = None) -> Path | None:
 
 
 FEEDBACK_TEMPLATE = "dyncourse_feedback"
-"""The feedback page dyncourse writes: nbgrader's, with each exercise named in its contents list."""
+"""The feedback page dyncourse writes: nbgrader's, with each exercise named in its contents list and its
+formulas written as MathML (no MathJax, nothing loaded from the network)."""
 
 
 def generate_feedback(root: Path, assignment: str, student: str, db_url: str | None = None) -> dict:
@@ -118,8 +119,9 @@ def generate_feedback(root: Path, assignment: str, student: str, db_url: str | N
 
     ``NbGraderAPI.generate_feedback`` always sets nbgrader's own template, so the converter is run here
     the way that method runs it, with ours configured instead.  Only dyncourse's feedback runs use it:
-    formgrader and a hand-run ``nbgrader generate_feedback`` keep nbgrader's pages.  Without the template
-    files (an installation that left them out) the page is nbgrader's.
+    formgrader and a hand-run ``nbgrader generate_feedback`` keep nbgrader's pages.  The page's formulas
+    are MathML written here (:mod:`autograder.feedback_math`), so it needs no script and no network.
+    Without the template files (an installation that left them out) the page is nbgrader's.
 
     Returns
     -------
@@ -138,6 +140,8 @@ def generate_feedback(root: Path, assignment: str, student: str, db_url: str | N
         c.HTMLExporter.template_name = FEEDBACK_TEMPLATE
         c.HTMLExporter.extra_template_basedirs = [
             str(ours), str(Path(nbgrader.__file__).resolve().parent / "server_extensions" / "formgrader" / "templates")]
+        # the template loads no MathJax: its markdown filter writes formulas as MathML
+        c.HTMLExporter.filters = {"markdown2html": "autograder.feedback_math.markdown2html"}
     with temp_attrs(nb_api.coursedir, assignment_id=assignment, student_id=student):
         nb_api.config.merge(c)  # read by the converter's __init__, which keeps a configured template
         app = GenerateFeedback(coursedir=nb_api.coursedir, parent=nb_api)

@@ -1,10 +1,10 @@
 """The exercise registry: every graded function declared once.
 
-An :class:`Exercise` says what a student must write (name, signature), how it is judged (the
-reference implementation, an input sampler, the output form with its tolerances, the rubric), what
-it is worth, and which misconceptions to recognise.  Notebooks (formative checks), the sealed
-grader, ``dyncourse validate``, ``dyncourse exercises --json`` and the tests all read this one
-registry; chapter declarations live in ``autograder/exercises/``.
+An :class:`Exercise` says what a student must write (name; the signature is read off the reference),
+how it is judged (the reference implementation, an input sampler, the output form with its
+tolerances, the rubric), what it is worth, and which misconceptions to recognise.  Notebooks
+(formative checks), the sealed grader, ``dyncourse validate``, ``dyncourse exercises --json`` and the
+tests all read this one registry; chapter declarations live in ``autograder/exercises/``.
 
 Rubric
 ------
@@ -41,11 +41,12 @@ would be indistinguishable from a working function.
 
 from __future__ import annotations
 
+import inspect
 import pkgutil
 import re
 import zlib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from importlib import import_module
 
@@ -55,7 +56,8 @@ from dyncourse.exercise import DEFAULT_RUBRIC, Case, ExerciseSpec
 
 from .errors import CourseError, UnknownName
 
-__all__ = ["DEFAULT_RUBRIC", "Case", "Exercise", "all_exercises", "by_assignment", "exercise_modules", "get"]
+__all__ = ["DEFAULT_RUBRIC", "Case", "Exercise", "all_exercises", "by_assignment", "chapter_modules",
+           "exercise_modules", "get", "reference_signature"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -68,14 +70,21 @@ class Exercise(ExerciseSpec):
         ``"module:function"`` of the reference implementation in ``course`` (the instructor side).
     cases : callable
         ``cases(rng) -> list[Case]``; must be deterministic given ``rng``.
+    signature : str
+        Derived from the reference (:func:`reference_signature`); a declaration does not give it.  Only
+        an exercise whose reference cannot be imported (a test's stand-in) states it.
 
-    The rest (``function``, ``assignment``, ``signature``, ``form``, ``points``, ``description``,
-    ``trajectory_form``, ``rubric``) is the :class:`~dyncourse.exercise.ExerciseSpec` a student may
-    see.
+    The rest (``function``, ``assignment``, ``form``, ``points``, ``description``, ``trajectory_form``,
+    ``rubric``) is the :class:`~dyncourse.exercise.ExerciseSpec` a student may see.
     """
 
     reference: str
     cases: Callable[[np.random.Generator], list[Case]]
+    signature: str = field(default="")
+
+    def __post_init__(self):
+        if not self.signature:
+            object.__setattr__(self, "signature", reference_signature(self.function, self.reference_function))
 
     @cached_property
     def reference_function(self) -> Callable:
@@ -113,19 +122,49 @@ class Exercise(ExerciseSpec):
         }
 
 
-_CHAPTER_MODULE = re.compile(r"ch(\d\d)_[a-z0-9_]+")
+def reference_signature(function: str, reference: Callable) -> str:
+    """The ``def`` line's signature of ``function``, from the reference's positional parameters.
+
+    Keyword-only parameters (after ``*``) are the reference's own settings, such as a solver's
+    tolerances, and no part of what a student writes: ``pendulum_period(theta0, p, *, rtol=...)``
+    gives ``"pendulum_period(theta0, p)"``.
+
+    Raises
+    ------
+    CourseError
+        When the reference takes ``*args`` or ``**kwargs``: a student could not tell what to write.
+    """
+    params = inspect.signature(reference).parameters.values()
+    loose = [p.name for p in params if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
+    if loose:
+        raise CourseError(f"the reference of {function!r} takes *{loose[0]}: name its parameters")
+    names = [p.name for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    return f"{function}({', '.join(names)})"
+
+
+CHAPTER_MODULE = re.compile(r"ch(\d\d)_[a-z0-9_]+")
+"""A graded chapter's module name, ``chNN_<name>``: exercises and misconceptions share the key."""
+
+
+def chapter_modules(package) -> list[str]:
+    """The ``chNN_<name>`` modules of ``package``, in course order (found by listing the package).
+
+    Both :mod:`autograder.exercises` and :mod:`autograder.misconceptions` are read this way, so a
+    chapter's declarations and its catalogue of mistakes have the same name.
+    """
+    return sorted(info.name for info in pkgutil.iter_modules(package.__path__)
+                  if CHAPTER_MODULE.fullmatch(info.name))
 
 
 def exercise_modules() -> list[str]:
     """The chapter modules of :mod:`autograder.exercises` (``ch05_euler_equations`` ...), in course order.
 
-    They are found as the misconception catalogues are, by listing the package: a new chapter needs
-    only its module.  Each must declare ``EXERCISES``, all of its own assignment (``05-...``).
+    A new chapter needs only its module.  Each must declare ``EXERCISES``, all of its own assignment
+    (``05-...``).
     """
     from . import exercises
 
-    return sorted(info.name for info in pkgutil.iter_modules(exercises.__path__)
-                  if _CHAPTER_MODULE.fullmatch(info.name))
+    return chapter_modules(exercises)
 
 
 def all_exercises() -> dict[str, Exercise]:
@@ -143,7 +182,7 @@ def all_exercises() -> dict[str, Exercise]:
         declared = getattr(module, "EXERCISES", None)
         if not declared:
             raise CourseError(f"autograder/exercises/{name}.py declares no EXERCISES")
-        chapter = _CHAPTER_MODULE.fullmatch(name).group(1)
+        chapter = CHAPTER_MODULE.fullmatch(name).group(1)
         for ex in declared:
             if not ex.assignment.startswith(chapter + "-"):
                 raise CourseError(f"exercise {ex.id!r} of autograder/exercises/{name}.py belongs to "

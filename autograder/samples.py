@@ -72,7 +72,7 @@ _TOOL_ROOTS = ("numpy", "math", "scipy", "control", "cmath")
 
 def _function_source(obj, rename: str | None, seen: dict, imports: set) -> bool:
     """Add the source of ``obj`` (and of the helpers it calls) to ``seen``; False if it needs a reference."""
-    from .misconception import Misconception
+    from .misconceptions import Misconception
 
     try:
         tree = ast.parse(textwrap.dedent(inspect.getsource(obj)))
@@ -182,13 +182,17 @@ def write_samples(root: Path = COURSE_ROOT, release_root: Path | None = None,
                   dest: Path | None = None) -> list[Path]:
     """Rewrite ``dest`` (default ``root/samples``) from the source and released notebooks.
 
-    Releases first when ``release_root`` (default ``root/release``) lacks an assignment.
+    Without ``release_root`` every assignment is released first into ``root/release`` (about 11 s), so
+    that samples are never made from a release older than the source; a given ``release_root`` is used
+    as it is, releasing only the assignments it lacks.
     """
+    from .release import release
+
+    if release_root is None:
+        release(assignment_ids(root), root=root)
     release_root = Path(release_root or Path(root) / "release")
     missing = [a for a in assignment_ids(root) if not (release_root / a).is_dir()]
     if missing:
-        from .release import release
-
         release(missing, root=root)
     samples = Path(dest or Path(root) / "samples")
     if samples.exists():

@@ -216,6 +216,7 @@ class Inspection:
     """What the grader takes from one submitted notebook."""
 
     code_cells: list[str] = field(default_factory=list)
+    code_positions: list[int] = field(default_factory=list)  # where each of code_cells is in the notebook
     tampered: dict[str, str] = field(default_factory=dict)  # grade_id -> reason
     restored: dict[str, str] = field(default_factory=dict)  # grade_id -> what was put back (costs nothing)
     present: set[str] = field(default_factory=set)
@@ -227,7 +228,7 @@ def inspect(submitted, released) -> Inspection:
     locked = _locked_sources(released)
     result = Inspection()
     seen: dict[str, int] = {}
-    for cell in submitted.cells:
+    for position, cell in enumerate(submitted.cells):
         meta = _meta(cell)
         gid = _grade_id(cell)
         if gid in layout:
@@ -259,6 +260,7 @@ def inspect(submitted, released) -> Inspection:
             continue
         source = locked.get(gid, cell.source) if gid else cell.source
         result.code_cells.append(source)
+        result.code_positions.append(position)
     if layout and not seen:
         raise SubmissionError("error", "none of the graded cells of this assignment's notebook is in it: "
                                        "is it the notebook of another assignment, or were they all deleted?")

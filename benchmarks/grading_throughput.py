@@ -257,7 +257,8 @@ def profile(course_src: Path, work: Path, subs: Path, kinds: dict[str, str]) -> 
     """Where one submission's grading time goes, measured in this process."""
     from autograder import registry
     from autograder.checks import _REFERENCE_CACHE, calls_for, judge, reference_values
-    from autograder.grading import _commit, grade_submission, prepare_course
+    from autograder.grading import grade_submission, prepare_course
+    from autograder.grading.ledger import commit_result
     from autograder.sandbox import run_sealed
 
     def line(label: str, seconds: float) -> None:
@@ -293,7 +294,7 @@ def profile(course_src: Path, work: Path, subs: Path, kinds: dict[str, str]) -> 
         res = grade_submission(task)
         line(f"grade_submission, {kinds[student]} ({student})", time.perf_counter() - t0)
         t0 = time.perf_counter()
-        _commit(res, A, out, f"sqlite:///{out / 'gradebook.db'}", 1, out / ".ledger", subs)
+        commit_result(res, A, out, f"sqlite:///{out / 'gradebook.db'}", 1, out / ".ledger", subs)
         line("  its gradebook commit (own connection)", time.perf_counter() - t0)
     cases = {ex.id: ex.make_cases(1) for ex in exercises}
     cells = [SETUP, *[CORRECT[0][ex.id] for ex in exercises]]

@@ -10,14 +10,18 @@ baseline.  Both sides compute the same physics, so the ratio measures the view.
 For the top animator: frames per second of the browser-side playback in headless Chromium over about
 three seconds (goal: 30 or more), measured by counting canvas redraws; skipped without Chromium.
 
-Slider to pixels, for every explorer with a slider, in headless Chromium: one notebook shows them all
-(plus the damping baseline above as a real ``interact`` cell drawing inline PNGs); for each, the script
+Input to pixels, for every explorer, in headless Chromium: one notebook shows them all
+(plus the damping baseline above as a real ``interact`` cell drawing inline PNGs, and a floor: one bqplot
+point moved by a kernel observer, the least any kernel-driven view pays); for each, the script
 focuses a slider's handle in the page and sends ArrowRight (ArrowLeft on the way back), and times, in
 the page, from that key event until the explorer's figures show different pixels: a cheap hash of the
 canvas pixels (ipympl, the top animator) or of the SVG markup (bqplot) and inline images, polled every
 animation frame.  Before each step it waits for the previous one to settle (kernel idle, the hash still
-for ten frames).  Goal: p50 <= 50 ms and p95 <= 100 ms.  The pole-zero plotter has no slider (its poles
-are dragged) and is measured by the first table only.
+for ten frames).  The pole-zero plotter has no slider: its upper pole is dragged with Chromium's own
+mouse (a press on the pole, then one ``mousemove`` of a few pixels per step, released at the end), and
+the time runs from that mouse event until its impulse-response and frequency-response plots show
+different pixels (the s-plane itself is left out: bqplot moves the dragged point in the browser before
+the kernel has heard of it).  Goal, for all of them: p50 <= 50 ms and p95 <= 100 ms.
 
 The numbers depend on the machine and on what else it is doing (the header line prints the load); the
 ratio much less so.  On a busy machine OpenBLAS's worker threads slow python-control's tiny matrix
@@ -190,6 +194,7 @@ _PIXEL_CELLS = [
     ("projectile_explorer", "from dyncourse.widgets import projectile_explorer\nprojectile_explorer()"),
     ("rotating_frame_explorer", "from dyncourse.widgets import rotating_frame_explorer\nrotating_frame_explorer()"),
     ("top_animator", "from dyncourse.widgets import top_animator\ntop_animator()"),
+    ("pole_zero_plotter (drag)", "from dyncourse.widgets import pole_zero_plotter\npole_zero_plotter()"),
     ("damping_explorer", "from dyncourse.widgets import damping_explorer\ndamping_explorer()"),
     ("double_pendulum_animator", "from dyncourse.widgets import double_pendulum_animator\ndouble_pendulum_animator()"),
     ("baseline: interact + inline replot (damping)", """\
@@ -213,29 +218,56 @@ def replot(c=0.4):
     plt.show()
 
 W.interact(replot, c=W.FloatSlider(0.4, min=0.0, max=10.0, step=0.05))"""),
-]
+    # The floor: the least a kernel-driven view can do (an observer moves one point of one bqplot figure),
+    # to read the explorers' times against this machine's round trip at its present load.
+    ("floor: kernel round trip, one bqplot point", """\
+import bqplot as bq
+import ipywidgets as W
 
-# In the page: a hash of what the cell's figures show.  Canvases: every 97th byte of the pixels; SVGs and
-# inline images: their markup.  Empty while a figure is missing (interact clears its output first).
+sx, sy = bq.LinearScale(min=0.0, max=1.0), bq.LinearScale(min=0.0, max=1.0)
+point = bq.Scatter(x=[0.5], y=[0.5], scales={"x": sx, "y": sy})
+slider = W.FloatSlider(0.5, min=0.0, max=1.0, step=0.01)
+slider.observe(lambda change: setattr(point, "x", [change["new"]]), names="value")
+W.VBox([slider, bq.Figure(marks=[point], animation_duration=0, layout=W.Layout(width="300px", height="200px"))])"""),
+]
+_REFERENCES = ("baseline", "floor")  # rows measured for comparison, not held to the goal
+
+# Cells measured by dragging a point instead of pressing a key (the name says so), and the figure left
+# out of their hash because the browser moves the dragged point in it by itself.
+_DRAGGED = {"pole_zero_plotter (drag)": ".dyncourse-splane"}
+
+# In the page: a hash of what the cell's figures show.  Canvases: every 13th byte of the pixels (a
+# stride of a few pixels, so that a small moving mark is not missed); SVGs: all of their markup (a
+# point moved by a pixel changes one number in it); inline images: every 7th character of their data.
+# Empty while a figure is missing (interact clears its output first).
+# Figures inside ``skip`` (a CSS selector, or '') are left out.
 _PIXEL_HASH_JS = r"""
+window.__dcSkip = window.__dcSkip || {};
 window.__dcHash = (k) => {
   const out = document.querySelectorAll('.jp-CodeCell')[k].querySelector('.jp-OutputArea');
+  const skip = window.__dcSkip[k] || '';
+  const kept = (e) => !e.closest('.noUi-target') && !(skip && e.closest(skip));
   let h = 0, parts = 0;
   const mix = (x) => { h = (Math.imul(h ^ x, 16777619) + 0x9e3779b9) | 0; };
   for (const c of out.querySelectorAll('canvas')) {
-    if (!c.width || !c.height || c.closest('.noUi-target')) continue;
+    if (!c.width || !c.height || !kept(c)) continue;
     const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    for (let i = 0; i < d.length; i += 97) mix(d[i]);
+    for (let i = 0; i < d.length; i += 13) mix(d[i]);
     parts++;
   }
   for (const e of out.querySelectorAll('svg, img')) {
-    if (e.closest('.noUi-target')) continue;
+    if (!kept(e)) continue;
     const s = e.tagName === 'IMG' ? e.src : e.innerHTML;
-    for (let i = 0; i < s.length; i += 7) mix(s.charCodeAt(i));
+    const stride = e.tagName === 'IMG' ? 7 : 1;
+    for (let i = 0; i < s.length; i += stride) mix(s.charCodeAt(i));
     parts++;
   }
   return parts ? String(h >>> 0) + ':' + parts : '';
 };
+if (!window.__dcMoveListener) {
+  window.__dcMoveListener = true;
+  window.addEventListener('mousemove', () => { if (window.__dcOnMove) window.__dcOnMove(); }, true);
+}
 window.__dcKernelIdle = () => {
   const k = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
   return k.status === 'idle';
@@ -278,12 +310,77 @@ _PIXEL_STEP_JS = r"""
 """
 
 
-def bench_slider_to_pixels(steps: int, only: str = "") -> list[tuple[str, list[float], int]]:
-    """Slider-to-pixels times [s] in Chromium for every explorer with a slider: ``(name, times, misses)``.
+# Arm a watch: the next mouse move anywhere in the page starts the clock; window.__dcDrag becomes the
+# time until cell k's figures change [ms], or -1 after limitMs.  The move is read by a listener that
+# _PIXEL_HASH_JS puts on the window before any drag starts: d3's drag (bqplot) adds its own window
+# listener at the press and stops the event there, so a listener added later would never hear it.
+_DRAG_ARM_JS = r"""
+([k, limitMs]) => {
+  window.__dcDrag = null;
+  const before = window.__dcHash(k);
+  window.__dcOnMove = () => {
+    window.__dcOnMove = null;
+    const t0 = performance.now();
+    const tick = () => {
+      const now = window.__dcHash(k);
+      const dt = performance.now() - t0;
+      if (now !== before && now !== '') window.__dcDrag = dt;
+      else if (dt > limitMs) window.__dcDrag = -1;
+      else requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  };
+}
+"""
 
-    ``misses`` counts steps whose figures had not changed after 20 s (a key press that does not move
-    the slider, at the end of its range, is not possible: the walk goes ``steps // 2`` right and back).
-    ``only`` keeps the explorers whose name contains it (and the baseline).
+# Centre of the upper pole of cell k's s-plane (bqplot draws poles as red cross paths), in page pixels.
+_UPPER_POLE_JS = r"""
+(k) => {
+  const out = document.querySelectorAll('.jp-CodeCell')[k].querySelector('.jp-OutputArea');
+  const pts = Array.from(out.querySelectorAll('.dyncourse-splane path.dot'))
+    .filter((p) => (p.getAttribute('style') || '').includes('198, 40, 40'))
+    .map((p) => { const r = p.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; });
+  return pts.length ? pts.reduce((a, b) => (b[1] < a[1] ? b : a)) : null;
+}
+"""
+
+
+def _drag_steps(page, k: int, steps: int, settle) -> tuple[list[float], int]:
+    """Drag the upper pole of cell k one mouse move per step (``steps // 2`` right, then back)."""
+    page.locator(".jp-CodeCell").nth(k).locator(".dyncourse-splane").scroll_into_view_if_needed()
+    settle()
+    start = page.evaluate(_UPPER_POLE_JS, k)
+    if start is None:
+        return [], steps
+    x, y = start
+    page.mouse.move(x, y)
+    page.mouse.down()
+    settle()
+    times, misses = [], 0
+    try:
+        for i in range(steps):
+            x += 4.0 if i < steps // 2 else -4.0
+            page.evaluate(_DRAG_ARM_JS, [k, 20000])
+            page.mouse.move(x, y)
+            dt = page.wait_for_function("() => window.__dcDrag", polling=20).json_value()
+            if dt < 0:
+                misses += 1
+            else:
+                times.append(dt / 1e3)
+            settle()
+    finally:
+        page.mouse.up()
+    settle()
+    return times, misses
+
+
+def bench_slider_to_pixels(steps: int, only: str = "") -> list[tuple[str, list[float], int]]:
+    """Input-to-pixels times [s] in Chromium for every explorer: ``(name, times, misses)``.
+
+    Explorers with sliders get key presses on a slider, the pole-zero plotter mouse moves of a dragged
+    pole.  ``misses`` counts steps whose figures had not changed after 20 s (a key press that does not
+    move the slider, at the end of its range, is not possible: the walk goes ``steps // 2`` right and
+    back).  ``only`` keeps the explorers whose name contains it (and the two reference rows).
     """
     sys.path.insert(0, str(ROOT / "tests" / "widgets"))
     import browser
@@ -292,7 +389,7 @@ def bench_slider_to_pixels(steps: int, only: str = "") -> list[tuple[str, list[f
         return []
     from playwright.sync_api import sync_playwright
 
-    cells = [(n, src) for n, src in _PIXEL_CELLS if only in n or n.startswith("baseline")]
+    cells = [(n, src) for n, src in _PIXEL_CELLS if only in n or n.startswith(_REFERENCES)]
     results = []
     with browser.LabServer() as lab, sync_playwright() as pw:
         browser.write_notebook(lab.root / "latency.ipynb", [src for _, src in cells])
@@ -304,6 +401,11 @@ def bench_slider_to_pixels(steps: int, only: str = "") -> list[tuple[str, list[f
             page.evaluate(_PIXEL_HASH_JS)
             for k, (name, _) in enumerate(cells):
                 page.locator(".jp-CodeCell").nth(k).scroll_into_view_if_needed()
+                if name in _DRAGGED:
+                    page.evaluate("([k, skip]) => { window.__dcSkip[k] = skip; }", [k, _DRAGGED[name]])
+                    times, misses = _drag_steps(page, k, steps, lambda k=k: page.evaluate(_PIXEL_SETTLE_JS, k))
+                    results.append((name, times, misses))
+                    continue
                 times, misses = [], 0
                 page.evaluate(_PIXEL_SETTLE_JS, k)
                 for i in range(steps):
@@ -365,11 +467,11 @@ def main(argv=None) -> int:
 def _print_pixels(results) -> bool:
     """Print the slider-to-pixels table; return whether every explorer met the goal."""
     if not results:
-        print("\nslider to pixels in Chromium: skipped (no Chromium or Playwright)")
+        print("\ninput to pixels in Chromium: skipped (no Chromium or Playwright)")
         return True
     base = next((t for n, t, _ in results if n.startswith("baseline")), [])
     base_med = _stats(base)[0] if base else float("nan")
-    print(f"\nslider to pixels in Chromium (1280x900, one key press per step, load average "
+    print(f"\ninput to pixels in Chromium (1280x900, one key press or mouse move per step, load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
     head = ("explorer", "steps", "p50 [ms]", "p95 [ms]", "baseline p50 / p50",
             f"goal (p50 <= {GOAL_PIXELS_P50_MS:g}, p95 <= {GOAL_PIXELS_P95_MS:g} ms)")
@@ -381,11 +483,11 @@ def _print_pixels(results) -> bool:
             continue
         med, p95 = _stats(times)
         good = med <= GOAL_PIXELS_P50_MS and p95 <= GOAL_PIXELS_P95_MS and misses == 0
-        if not name.startswith("baseline"):
+        if not name.startswith(_REFERENCES):
             ok &= good
         rows.append((name, f"{len(times)}" + (f" ({misses} missed)" if misses else ""), f"{med:.0f}", f"{p95:.0f}",
-                     "" if name.startswith("baseline") else f"{base_med / med:.1f}x",
-                     "(reference)" if name.startswith("baseline") else ("ok" if good else "MISSED")))
+                     "" if name.startswith(_REFERENCES) else f"{base_med / med:.1f}x",
+                     "(reference)" if name.startswith(_REFERENCES) else ("ok" if good else "MISSED")))
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]
     line = "  ".join(f"{{:<{w}}}" for w in widths)
     print(line.format(*head))

@@ -1,20 +1,6 @@
 r"""The heavy symmetric top on a fixed pivot (chapter 05-euler-equations; the guide's sections 6.5 and 7.2).
 
-::
-
-            n3 (up)
-            |          b3 = e3 (symmetry axis)
-            | theta   /
-            |<------>/
-            |      (G)   centre of mass, l from O along b3;
-            |      /|    the body spins (psidot) about b3
-            |     / | m g
-            |    /  v
-            |   /
-            |  /
-   ---------O------------ pivot, fixed
-           /
-          e1  line of nodes, at angle phi from n1 (precession about n3)
+``SKETCH`` below draws the top; ``HEAVY_TOP``'s docstring shows it too.
 
 Coordinates and frames
 ----------------------

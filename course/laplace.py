@@ -12,6 +12,8 @@ All the linear algebra here is python-control's (``control.tf``, ``poles()``, ``
 
 from __future__ import annotations
 
+import math
+
 import control
 import numpy as np
 from scipy.linalg import expm
@@ -25,6 +27,7 @@ __all__ = [
     "mck_transfer_function",
     "pole_stability",
     "poles_and_zeros",
+    "step_overshoot",
     "transfer_function",
 ]
 
@@ -111,6 +114,17 @@ def pole_stability(poles):
     return "unstable" if np.any(gaps <= tol) else "marginally stable"
 
 
+def _finite_complex(s) -> complex:
+    """``s`` as a finite complex number, or ValueError saying what it was."""
+    try:
+        s = complex(s)
+    except (TypeError, ValueError):
+        raise ValueError(f"s must be a complex number, got {s!r}") from None
+    require_finite("Re(s)", s.real)
+    require_finite("Im(s)", s.imag)
+    return s
+
+
 def damping_from_pole(s):
     """Damping ratio and natural frequency of a pole ``s`` (and its conjugate).
 
@@ -123,16 +137,40 @@ def damping_from_pole(s):
     (float, float)
         ``(zeta, omega_n)``; ``omega_n`` in rad/s.
     """
-    try:
-        s = complex(s)
-    except (TypeError, ValueError):
-        raise ValueError(f"s must be a complex number, got {s!r}") from None
-    require_finite("Re(s)", s.real)
-    require_finite("Im(s)", s.imag)
+    s = _finite_complex(s)
     wn = abs(s)
     if wn == 0.0:
         raise ValueError("s = 0 has no damping ratio (a pole at the origin is a pure integrator)")
     return -s.real / wn, wn
+
+
+def step_overshoot(s):
+    """Overshoot of the unit-step response of the second-order system with poles ``s`` and its conjugate.
+
+    The system is ``G(s) = omega_n**2 / (s**2 + 2 zeta omega_n s + omega_n**2)``, of unit static gain and
+    no zeros.  For a complex pair ``s = sigma +/- i omega_d`` its step response
+    ``1 - e^(sigma t) (cos(omega_d t) - sigma / omega_d sin(omega_d t))`` first peaks at
+    ``t = pi / omega_d``, at ``1 + e^(sigma pi / omega_d)``: the overshoot, as a fraction of the final
+    value, is ``exp(pi Re(s) / |Im(s)|) = exp(-pi zeta / sqrt(1 - zeta**2))``.  A real pole is a double
+    pole (critical damping) and does not overshoot: 0.
+
+    Parameters
+    ----------
+    s : complex
+        One pole of the pair, in the open left half-plane (a system that does not settle has no
+        overshoot).
+
+    Returns
+    -------
+    float
+        ``(peak - final) / final``, in ``[0, 1)``.
+    """
+    s = _finite_complex(s)
+    if not s.real < 0.0:
+        raise ValueError(f"s = {s} is not in the open left half-plane: the step response does not settle")
+    if s.imag == 0.0:
+        return 0.0
+    return math.exp(math.pi * s.real / abs(s.imag))
 
 
 def impulse_response(num, den, t):

@@ -1,7 +1,8 @@
-"""Assemble course/ERRATA.md from the per-module fragments in course/errata/.
+"""Assemble course/ERRATA.md from the per-chapter fragments in course/errata/.
 
-Each fragment lists the seed guide's errors for one course module as ``### title`` entries; entry
-``k`` of ``<module>.md`` is cited elsewhere (misconceptions, notebooks) as ``<module>:k``.
+Each fragment lists the seed guide's errors met in one chapter as ``### title`` entries, and is named by
+the chapter's key as its exercises and misconceptions are (``ch05_euler_equations.md``); entry ``k`` of
+``chNN_<name>.md`` is cited elsewhere (misconceptions, notebooks) as ``chNN:k``.
 Run ``python scripts/build_errata.py`` after editing a fragment; a test checks the file is current.
 """
 
@@ -15,17 +16,17 @@ ROOT = Path(__file__).resolve().parent.parent
 FRAGMENTS = ROOT / "course" / "errata"
 TARGET = ROOT / "course" / "ERRATA.md"
 
-# Chapter order of the course, then anything else alphabetically.
-ORDER = ["simulation", "pendulum", "coordinates", "rotations", "momentum", "projectile", "rotating_frames",
-         "rigid_body", "heavy_top", "laplace", "vibration"]
+# The chapter key of autograder.registry.CHAPTER_MODULE: sorting the names puts the chapters in course order.
+CHAPTER = re.compile(r"(ch\d\d)_[a-z0-9_]+")
 
 HEADER = """# Errata of the seed guide
 
 The course grew from a student-written guide ("ENGR 2340: A Guide to Dynamics", 2014). Its topics and
 parameter values carry over; several of its formulas, programs and claims are wrong. Each entry below
 says what the guide has, what is right, and the test in this repository that shows the difference.
-Entries are cited as `<module>:<number>` (for example `heavy_top:1`) by the autograder's catalogue of
-misconceptions, which recognises these errors in students' answers and names them in feedback.
+Entries are cited as `<chapter>:<number>` (for example `ch05:2`, entry 2 of chapter 05) by the
+autograder's catalogue of misconceptions, which recognises these errors in students' answers and names
+them in feedback, and by the notebooks.
 
 This file is assembled from `course/errata/*.md` by `scripts/build_errata.py`.
 """
@@ -39,15 +40,18 @@ def entries(text: str) -> list[str]:
 
 def assemble() -> str:
     """The full ERRATA.md text."""
-    names = [p.stem for p in FRAGMENTS.glob("*.md")]
-    names = [n for n in ORDER if n in names] + sorted(set(names) - set(ORDER))
+    names = sorted(p.stem for p in FRAGMENTS.glob("*.md"))
+    stray = [n for n in names if not CHAPTER.fullmatch(n)]
+    if stray:
+        raise SystemExit(f"course/errata/: {stray} not named by a chapter key (chNN_<name>.md)")
     out = [HEADER]
     for name in names:
+        key = CHAPTER.fullmatch(name).group(1)
         items = entries((FRAGMENTS / f"{name}.md").read_text(encoding="utf-8"))
         out.append(f"\n## `{name}`\n")
         for k, item in enumerate(items, 1):
             title, _, body = item[4:].partition("\n")
-            out.append(f"### {name}:{k} -- {title.strip()}\n{body.rstrip()}\n")
+            out.append(f"### {key}:{k} -- {title.strip()}\n{body.rstrip()}\n")
     return "\n".join(out).rstrip() + "\n"
 
 

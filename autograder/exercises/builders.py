@@ -33,7 +33,6 @@ def rhs_exercise(
     trajectory_rtol: float = 1e-5,
     sample: Callable[[np.random.Generator], tuple] | None = None,
     solver: dict | None = None,
-    signature: str | None = None,
 ) -> Exercise:
     """Declare a graded right-hand side ``function(t, z, p)`` of ``model``.
 
@@ -58,8 +57,8 @@ def rhs_exercise(
         ``sample(rng) -> (z, p)`` replacing ``model.sample``.
     solver : dict, optional
         Solver options for trajectory cases (default DOP853, rtol 1e-10, atol 1e-12).
-    signature : str, optional
-        The ``def`` line's signature when the state is not called ``z`` (default ``function(t, z, p)``).
+
+    The ``def`` line's signature is the reference's (``euler_rhs(t, w, p)`` names its state ``w``).
     """
     keys = tuple(param_keys) if param_keys is not None else model.parameter_names
     names = model.state_names
@@ -85,7 +84,6 @@ def rhs_exercise(
     return Exercise(
         function=function,
         assignment=assignment,
-        signature=signature or f"{function}(t, z, p)",
         reference=reference,
         cases=cases,
         form=Vector(len(names), rtol=rtol, atol=atol, names=derivative_names),
@@ -99,7 +97,6 @@ def function_exercise(
     *,
     function: str,
     assignment: str,
-    signature: str,
     reference: str,
     form: Form,
     points: float,
@@ -109,6 +106,7 @@ def function_exercise(
     edge: Sequence[tuple] = (),
     attributes: Sequence[str] = (),
     rubric: dict | None = None,
+    signature: str = "",
 ) -> Exercise:
     """Declare a graded plain function.
 
@@ -123,6 +121,9 @@ def function_exercise(
         the reference's own attributes are the expected values.
     rubric : dict, optional
         Group weights (see :mod:`autograder.registry`).
+    signature : str, optional
+        Only for a stand-in reference that cannot be imported (tests); a course exercise's signature
+        is its reference's (:func:`autograder.registry.reference_signature`).
     """
 
     def cases(rng: np.random.Generator) -> list[Case]:

@@ -57,7 +57,6 @@ EXERCISES = [
     function_exercise(
         function="pendulum_tension",
         assignment=A,
-        signature="pendulum_tension(z, p)",
         reference="course.pendulum:pendulum_tension",
         form=Real(rtol=1e-6, atol=1e-9),
         points=2,
@@ -72,7 +71,6 @@ EXERCISES = [
     function_exercise(
         function="pendulum_period",
         assignment=A,
-        signature="pendulum_period(theta0, p)",
         reference="course.pendulum:pendulum_period",
         form=Real(rtol=1e-5, atol=1e-8),
         points=3,
@@ -106,7 +104,6 @@ EXERCISES = [
     function_exercise(
         function="double_pendulum_energy",
         assignment=A,
-        signature="double_pendulum_energy(z, p)",
         reference="course.double_pendulum:double_pendulum_energy",
         form=Real(rtol=1e-8, atol=1e-9),
         points=3,

@@ -46,7 +46,6 @@ EXERCISES = [
     function_exercise(
         function="cylindrical_acceleration",
         assignment=A,
-        signature="cylindrical_acceleration(r, rdot, rddot, thetadot, thetaddot, zddot)",
         reference="course.coordinates:cylindrical_acceleration",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=("a_r", "a_theta", "a_z")),
         points=1,
@@ -62,7 +61,6 @@ EXERCISES = [
     function_exercise(
         function="spherical_acceleration",
         assignment=A,
-        signature="spherical_acceleration(rho, rhodot, rhoddot, phi, phidot, phiddot, thetadot, thetaddot)",
         reference="course.coordinates:spherical_acceleration",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=("a_rho", "a_phi", "a_theta")),
         points=3,
@@ -97,7 +95,6 @@ EXERCISES = [
     function_exercise(
         function="radius_of_curvature",
         assignment=A,
-        signature="radius_of_curvature(dydx, d2ydx2)",
         reference="course.coordinates:radius_of_curvature",
         form=Real(rtol=1e-8, atol=1e-12),
         points=2,
@@ -113,7 +110,6 @@ EXERCISES = [
     function_exercise(
         function="intrinsic_acceleration",
         assignment=A,
-        signature="intrinsic_acceleration(sdot, sddot, rho)",
         reference="course.coordinates:intrinsic_acceleration",
         form=Vector(2, rtol=1e-8, atol=1e-10, names=("a_t", "a_n")),
         points=2,

@@ -77,7 +77,6 @@ EXERCISES = [
     function_exercise(
         function="rot1",
         assignment=A,
-        signature="rot1(angle)",
         reference="course.rotations:rot1",
         form=MATRIX,
         points=1,
@@ -93,7 +92,6 @@ EXERCISES = [
     function_exercise(
         function="rot2",
         assignment=A,
-        signature="rot2(angle)",
         reference="course.rotations:rot2",
         form=MATRIX,
         points=1,
@@ -109,7 +107,6 @@ EXERCISES = [
     function_exercise(
         function="rot3",
         assignment=A,
-        signature="rot3(angle)",
         reference="course.rotations:rot3",
         form=MATRIX,
         points=1,
@@ -125,7 +122,6 @@ EXERCISES = [
     function_exercise(
         function="R313",
         assignment=A,
-        signature="R313(phi, theta, psi)",
         reference="course.rotations:R313",
         form=MATRIX,
         points=2,
@@ -141,7 +137,6 @@ EXERCISES = [
     function_exercise(
         function="R321",
         assignment=A,
-        signature="R321(psi, theta, phi)",
         reference="course.rotations:R321",
         form=MATRIX,
         points=2,
@@ -157,7 +152,6 @@ EXERCISES = [
     function_exercise(
         function="euler313_rates",
         assignment=A,
-        signature="euler313_rates(angles, omega)",
         reference="course.euler_rates:euler313_rates",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=("phidot", "thetadot", "psidot")),
         points=2,
@@ -174,7 +168,6 @@ EXERCISES = [
     function_exercise(
         function="euler321_rates",
         assignment=A,
-        signature="euler321_rates(angles, omega)",
         reference="course.euler_rates:euler321_rates",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=("psidot", "thetadot", "phidot")),
         points=3,

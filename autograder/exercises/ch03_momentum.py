@@ -78,7 +78,6 @@ EXERCISES = [
     function_exercise(
         function="impulse",
         assignment=A,
-        signature="impulse(t, F)",
         reference="course.momentum:impulse",
         form=Vector(None, rtol=1e-8, atol=1e-10),
         points=2,
@@ -96,7 +95,6 @@ EXERCISES = [
     function_exercise(
         function="perfectly_inelastic",
         assignment=A,
-        signature="perfectly_inelastic(m_a, v_a, m_b, v_b)",
         reference="course.momentum:perfectly_inelastic",
         form=Vector(None, rtol=1e-8, atol=1e-10),
         points=1,
@@ -112,7 +110,6 @@ EXERCISES = [
     function_exercise(
         function="angular_momentum_z",
         assignment=A,
-        signature="angular_momentum_z(r, v, m)",
         reference="course.momentum:angular_momentum_z",
         form=Real(rtol=1e-8, atol=1e-10),
         points=2,
@@ -146,7 +143,6 @@ EXERCISES = [
     function_exercise(
         function="hits_ground",
         assignment=A,
-        signature="hits_ground(t, z, p)",
         reference="course.projectile:hits_ground",
         form=Real(rtol=1e-12, atol=1e-12),
         points=1,
@@ -164,7 +160,6 @@ EXERCISES = [
     function_exercise(
         function="projectile_range",
         assignment=A,
-        signature="projectile_range(v0, angle, y0, p)",
         reference="course.projectile:projectile_range",
         # Students simulate with their own solver settings: a relative 1e-4 accepts any run with
         # rtol <= 1e-6 or so and still tells a missing mass or a stop at the launch height.

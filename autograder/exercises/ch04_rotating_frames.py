@@ -71,7 +71,6 @@ EXERCISES = [
     function_exercise(
         function="absolute_velocity",
         assignment=A,
-        signature="absolute_velocity(v_O, omega, r, v_rel)",
         reference="course.rotating_frames:absolute_velocity",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=XYZ),
         points=2,
@@ -88,7 +87,6 @@ EXERCISES = [
     function_exercise(
         function="absolute_acceleration",
         assignment=A,
-        signature="absolute_acceleration(a_O, omega, alpha, r, v_rel, a_rel)",
         reference="course.rotating_frames:absolute_acceleration",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=XYZ),
         points=3,
@@ -109,7 +107,6 @@ EXERCISES = [
     function_exercise(
         function="rotating_table_reaction",
         assignment=A,
-        signature="rotating_table_reaction(m, r, Omega, v)",
         reference="course.rotating_frames:rotating_table_reaction",
         form=Vector(3, rtol=1e-8, atol=1e-10, names=("radial", "tangential", "vertical")),
         points=2,
@@ -143,7 +140,6 @@ EXERCISES = [
     function_exercise(
         function="propeller_tip_velocity",
         assignment=A,
-        signature="propeller_tip_velocity(v_O, omega_plane, r_hub, omega_prop, r_tip)",
         reference="course.rotating_frames:propeller_tip_velocity",
         form=Vector(3, rtol=1e-8, atol=1e-9, names=XYZ),
         points=2,
@@ -161,7 +157,6 @@ EXERCISES = [
     function_exercise(
         function="absolute_angular_acceleration",
         assignment=A,
-        signature="absolute_angular_acceleration(alpha_plane, omega_plane, omega_rel, alpha_rel)",
         reference="course.rotating_frames:absolute_angular_acceleration",
         form=Vector(3, rtol=1e-8, atol=1e-9, names=XYZ),
         points=2,
@@ -178,7 +173,6 @@ EXERCISES = [
     function_exercise(
         function="propeller_tip_acceleration",
         assignment=A,
-        signature="propeller_tip_acceleration(a_O, omega_plane, alpha_plane, r_hub, omega_prop, alpha_prop, r_tip)",
         reference="course.rotating_frames:propeller_tip_acceleration",
         form=Vector(3, rtol=1e-8, atol=1e-8, names=XYZ),
         points=4,

@@ -90,7 +90,6 @@ EXERCISES = [
     function_exercise(
         function="principal_moments",
         assignment=A,
-        signature="principal_moments(I)",
         reference="course.rigid_body:principal_moments",
         form=Tuple((Vector(3, rtol=1e-8, atol=1e-10, names=("I1", "I2", "I3")), Axes(atol=1e-6)),
                    names=("moments (ascending)", "axes (columns)")),
@@ -108,7 +107,6 @@ EXERCISES = [
     ),
     rhs_exercise(
         function="euler_rhs",
-        signature="euler_rhs(t, w, p)",
         assignment=A,
         reference="course.rigid_body:euler_rhs",
         model=RIGID_BODY,
@@ -148,7 +146,6 @@ EXERCISES = [
     function_exercise(
         function="top_initial_state",
         assignment=A,
-        signature="top_initial_state(phi0, theta0, psi0, phidot0, thetadot0, psidot0)",
         reference="course.heavy_top:top_initial_state",
         form=Vector(6, rtol=1e-9, atol=1e-12, names=("phi", "theta", "psi", "w1", "w2", "w3")),
         points=1,
@@ -163,7 +160,6 @@ EXERCISES = [
     function_exercise(
         function="top_invariants",
         assignment=A,
-        signature="top_invariants(z, p)",
         reference="course.heavy_top:top_invariants",
         form=Vector(3, rtol=1e-9, atol=1e-10, names=("energy", "H_vertical", "H_axis")),
         points=3,

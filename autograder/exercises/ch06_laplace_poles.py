@@ -1,4 +1,4 @@
-"""Exercises of 06-laplace-poles: transfer functions, poles and zeros, stability, damping, impulse responses.
+"""Exercises of 06-laplace-poles: transfer functions, poles and zeros, stability, damping, step and impulse responses.
 
 Samplers build polynomials from chosen roots, so every case has known, well separated poles (no root
 finder disagrees with another by more than rounding) and, for impulse responses, a decaying response
@@ -124,6 +124,20 @@ def _damping_args(rng):
     return (s if rng.random() < 0.5 else s.conjugate(),)
 
 
+# --- step_overshoot ------------------------------------------------------------------------------------
+
+
+def _overshoot_args(rng):
+    """A decaying pair from light to heavy damping (overshoot from about 0.9 down to 1e-4), either member;
+    now and then a real pole, which does not overshoot."""
+    wn = rng.uniform(0.2, 20.0)
+    if rng.random() < 0.1:
+        return (complex(-wn, 0.0),)
+    zeta = rng.uniform(0.03, 0.95)
+    s = complex(-zeta * wn, wn * math.sqrt(1.0 - zeta**2))
+    return (s if rng.random() < 0.5 else s.conjugate(),)
+
+
 # --- impulse_response ----------------------------------------------------------------------------------
 
 N_T = 201
@@ -148,7 +162,6 @@ EXERCISES = [
     function_exercise(
         function="mck_transfer_function",
         assignment=A,
-        signature="mck_transfer_function(m, c, k)",
         reference="course.laplace:mck_transfer_function",
         form=TransferFunction(rtol=1e-6),
         points=2,
@@ -165,7 +178,6 @@ EXERCISES = [
     function_exercise(
         function="poles_and_zeros",
         assignment=A,
-        signature="poles_and_zeros(num, den)",
         reference="course.laplace:poles_and_zeros",
         form=Tuple((ComplexSet(rtol=1e-6, atol=1e-8), ComplexSet(rtol=1e-6, atol=1e-8)),
                    names=("poles", "zeros")),
@@ -185,7 +197,6 @@ EXERCISES = [
     function_exercise(
         function="pole_stability",
         assignment=A,
-        signature="pole_stability(poles)",
         reference="course.laplace:pole_stability",
         form=Text(choices=STABILITY),
         points=3,
@@ -209,7 +220,6 @@ EXERCISES = [
     function_exercise(
         function="damping_from_pole",
         assignment=A,
-        signature="damping_from_pole(s)",
         reference="course.laplace:damping_from_pole",
         form=Tuple((Real(rtol=1e-8, atol=1e-10), Real(rtol=1e-8, atol=1e-10)), names=("zeta", "omega_n")),
         points=2,
@@ -228,7 +238,6 @@ EXERCISES = [
     function_exercise(
         function="impulse_response",
         assignment=A,
-        signature="impulse_response(num, den, t)",
         reference="course.laplace:impulse_response",
         form=Vector(length=None, rtol=1e-6, atol=1e-7, samples_at="t"),
         points=3,
@@ -242,6 +251,22 @@ EXERCISES = [
             (([1.0], [1.0, 0.0, 4.0], _grid(10.0)), "1/(s^2 + 4): sin(2t)/2, never decays"),
             (([1.0], [1.0, 0.0], _grid(5.0, 51)), "1/s: the unit step"),
             (([1.0, 3.0], [1.0, 1.0], _grid(5.0)), "(s + 3)/(s + 1) = 1 + 2/(s + 1): samples 2 e^(-t)"),
+        ],
+    ),
+    function_exercise(
+        function="step_overshoot",
+        assignment=A,
+        reference="course.laplace:step_overshoot",
+        form=Real(rtol=1e-8, atol=1e-12),
+        points=2,
+        description="overshoot (a fraction) of the unit-step response of the pole pair s, conj(s)",
+        sample=_overshoot_args,
+        n_sampled=20,
+        edge=[
+            ((-2 + 1j,), "the guide's poles -2 +/- i: exp(-2 pi), barely any"),
+            ((-0.1 - 2j,), "a lightly damped pair, given by its lower member: 85 %"),
+            ((complex(-0.5 * 2, 2 * math.sqrt(0.75)),), "zeta = 0.5: exp(-pi/sqrt(3)), 16 %"),
+            ((-3 + 0j,), "a real (double) pole, critically damped: no overshoot"),
         ],
     ),
 ]

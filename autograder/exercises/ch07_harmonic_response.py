@@ -103,7 +103,6 @@ EXERCISES = [
     function_exercise(
         function="natural_frequency",
         assignment=A,
-        signature="natural_frequency(m, k)",
         reference="course.vibration:natural_frequency",
         form=Real(rtol=1e-9, atol=1e-12),
         points=1,
@@ -118,7 +117,6 @@ EXERCISES = [
     function_exercise(
         function="damping_ratio",
         assignment=A,
-        signature="damping_ratio(m, c, k)",
         reference="course.vibration:damping_ratio",
         form=Real(rtol=1e-9, atol=1e-12),
         points=1,
@@ -134,7 +132,6 @@ EXERCISES = [
     function_exercise(
         function="damping_type",
         assignment=A,
-        signature="damping_type(m, c, k)",
         reference="course.vibration:damping_type",
         form=Text(choices=TYPES),
         points=2,
@@ -156,7 +153,6 @@ EXERCISES = [
     function_exercise(
         function="free_response",
         assignment=A,
-        signature="free_response(t, x0, v0, m, c, k)",
         reference="course.vibration:free_response",
         form=Vector(rtol=1e-6, atol=1e-9, samples_at="t"),
         points=4,
@@ -178,7 +174,6 @@ EXERCISES = [
     function_exercise(
         function="steady_state_amplitude_phase",
         assignment=A,
-        signature="steady_state_amplitude_phase(m, c, k, F0, omega)",
         reference="course.vibration:steady_state_amplitude_phase",
         form=Tuple((Real(rtol=1e-8, atol=1e-12), Real(rtol=1e-8, atol=1e-9)), names=("X", "phase lag"),
                    periods=(None, 2.0 * math.pi)),
@@ -197,7 +192,6 @@ EXERCISES = [
     function_exercise(
         function="log_decrement",
         assignment=A,
-        signature="log_decrement(t, x)",
         reference="course.vibration:log_decrement",
         # A peak-by-peak estimate on these records is within about 1 % of the least-squares reference;
         # the tolerance leaves room for that and still catches a 0.5 zeta**2 error once zeta > 0.2.
@@ -216,7 +210,6 @@ EXERCISES = [
     function_exercise(
         function="transmissibility",
         assignment=A,
-        signature="transmissibility(zeta, r)",
         reference="course.vibration:transmissibility",
         form=Real(rtol=1e-9, atol=1e-12),
         points=2,

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import forms as _forms
 from .forms import Bool, Form, Real, Trajectory, Tuple
+from .numbers import format_number
 from .values import case_spec, decode_arg
 
 __all__ = ["DEFAULT_RUBRIC", "Case", "ExerciseSpec", "case_from_json", "case_json", "form_from_json",
@@ -137,9 +138,9 @@ def _short(value) -> str:
         arr = arr.astype(complex) if np.iscomplexobj(arr) else arr.astype(float)
         return np.array2string(arr, precision=4, separator=", ", threshold=12)
     if isinstance(value, complex | np.complexfloating):
-        return f"{value.real:.6g}{value.imag:+.6g}j"
+        return format_number(value)
     if isinstance(value, float | int | np.floating):
-        return f"{float(value):.6g}"
+        return format_number(float(value))
     return repr(value)
 
 

@@ -10,6 +10,8 @@ has seen, whatever this cell printed.
 
 from __future__ import annotations
 
+import os
+
 from .check_data import CheckDataError, load_for
 from .verdict import CheckResult, judge_outputs, run_locally
 
@@ -87,12 +89,15 @@ def check(function: str, fn=None, *, quiet: bool = False) -> CheckResult:
         raise CheckFailed(f"{function}: 0 / {public.points:g} points -- not defined as a function yet: "
                           "run the cell with its def line")
     cases = public.cases
+    # nbgrader's Validate (it sets NBGRADER_VALIDATING in the kernel's environment) shows only a failing
+    # cell's error line, so the full verdict and its trajectory figure would be drawn for nobody.
+    validating = os.environ.get("NBGRADER_VALIDATING") == "1"
     result = judge_outputs(public.spec, cases, run_locally(fn, cases), public.expected, public.mistake_values,
-                           points=public.points)
+                           points=public.points, figure=not validating)
     if result.score < result.max_score:
         # The cell stops at the exception, so show the verdict first; a passing result is shown as the
         # cell's value instead (displaying it here too would show it twice).
-        if not quiet:
+        if not (quiet or validating):
             try:
                 from IPython.display import display
 

@@ -1,6 +1,6 @@
 """Output forms: how a graded function's answer is read, sanitised and compared.
 
-Student outputs reach the grader as *value trees* (see :func:`autograder.sandbox_child.encode`):
+Student outputs reach the grader as *value trees* (see :func:`dyncourse.values.encode`):
 plain numbers, strings and nested lists, with foreign objects reduced to their type name.  A form
 turns a value tree into a plain float64 array (or a string, or a tuple of those) of exactly the
 expected shape, or raises :class:`FormError` with a message that says what was expected.  It then
@@ -13,10 +13,23 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
+
+from .answer_reading import (
+    FormError,
+    Mismatch,
+    NonFinite,
+    at_sample,
+    describe_tree,
+    format_value,
+    read_coefficients,
+    read_complex_array,
+    read_real_array,
+    require_finite_array,
+)
 
 __all__ = [
     "Axes",
@@ -36,191 +49,6 @@ __all__ = [
     "at_sample",
     "describe_tree",
 ]
-
-
-@dataclass(frozen=True, eq=False)
-class NonFinite:
-    """An answer refused for holding nan or inf, kept as read so it can still be compared.
-
-    A catalogued misconception can itself be non-finite where the right answer is not (a formula
-    that divides by zero at critical damping); the student's answer is then recognised by being
-    non-finite in the same way, although it could never be compared as a number.
-
-    Attributes
-    ----------
-    values : ndarray
-        The numbers as read, non-finite ones included.
-    what : str
-        What they are, e.g. ``"the result"`` or ``"the result part 0 (X)"``.
-    rtol, atol : float
-        The tolerances of the form that refused them, for the finite entries.
-    names : tuple of str or None
-        Component names of a vector (the state names of a trajectory), for feedback.
-    """
-
-    values: np.ndarray
-    what: str = "the result"
-    rtol: float = 1e-6
-    atol: float = 1e-9
-    names: tuple[str, ...] | None = None
-
-    @property
-    def first(self) -> tuple[int, ...]:
-        """Index of the first non-finite entry."""
-        return tuple(int(i) for i in np.argwhere(~np.isfinite(self.values))[0])
-
-    def same_as(self, other: NonFinite) -> bool:
-        """Non-finite at the same places, the same way (nan, +inf, -inf), and equal elsewhere."""
-        a, b = self.values, other.values
-        if self.what != other.what or a.shape != b.shape or a.dtype.kind != b.dtype.kind:
-            return False
-        for test in (np.isnan, np.isposinf, np.isneginf) if a.dtype.kind != "c" else (np.isfinite,):
-            if not np.array_equal(test(a), test(b)):
-                return False
-        finite = np.isfinite(a) & np.isfinite(b)
-        return bool(np.all(np.abs(a[finite] - b[finite]) <= self.atol + self.rtol * np.abs(b[finite])))
-
-
-class FormError(ValueError):
-    """The answer does not have the expected form (type, shape, finiteness).
-
-    ``nonfinite`` holds the answer as read when it was refused only for holding nan or inf.
-    """
-
-    def __init__(self, message: str, *, nonfinite: NonFinite | None = None):
-        super().__init__(message)
-        self.nonfinite = nonfinite
-
-
-@dataclass(frozen=True)
-class Mismatch:
-    """Where an answer differs from the reference.
-
-    ``sample`` is the index along the answer's sample axis (a vector's component, a trajectory's
-    output step) and ``quantity`` what is sampled there (a trajectory's state name), so that a
-    caller who knows the times can say "theta at t = 0.35 s (sample 7)" with :meth:`at_time`.
-    """
-
-    where: str
-    expected: str
-    got: str
-    sample: int | None = None
-    quantity: str = ""
-
-    def __str__(self) -> str:
-        return f"{self.where}: expected {self.expected}, got {self.got}"
-
-    def at_time(self, t) -> Mismatch:
-        """The same mismatch, placed at the time ``t[sample]`` instead of by its index."""
-        if self.sample is None or not 0 <= self.sample < len(t):
-            return self
-        return replace(self, where=f"{self.quantity or 'the value'} {at_sample(t, self.sample)}")
-
-
-def at_sample(t, k: int) -> str:
-    """``at t = 0.35 s (sample 7)``: sample ``k`` of the time grid ``t``."""
-    return f"at t = {float(t[k]):.6g} s (sample {k})"
-
-
-def describe_tree(tree) -> str:
-    """A short, student-readable description of a value tree."""
-    if isinstance(tree, list):
-        return f"a sequence of {len(tree)} items"
-    if isinstance(tree, dict):
-        if "x" in tree:
-            return f"an object of type {tree['x']}"
-        if "f" in tree:
-            return f"the number {tree['f']!r}"
-        if "s" in tree:
-            return f"the text {tree['s'][:40]!r}"
-        if "b" in tree:
-            return f"the boolean {tree['b']}"
-        if "c" in tree:
-            return "a complex number"
-        if "none" in tree:
-            return "None"
-        if "a" in tree:
-            return f"an array of shape {tuple(tree.get('shape', ()))}"
-        if "tf" in tree:
-            return "a TransferFunction"
-    return "something unreadable"
-
-
-def _fmt(x) -> str:
-    if isinstance(x, complex | np.complexfloating):
-        return f"{x.real:.6g}{x.imag:+.6g}j"
-    return f"{float(x):.6g}"
-
-
-def _real_array(tree, what: str) -> np.ndarray:
-    """Read a value tree of real numbers (list nest or array) into a float64 array."""
-    if isinstance(tree, dict) and "a" in tree:
-        if tree.get("dtype") != "f":
-            raise FormError(f"{what}: expected real numbers, got a complex array")
-        try:
-            arr = np.array(tree["a"], dtype=np.float64)
-        except (TypeError, ValueError):
-            raise FormError(f"{what}: the array could not be read as numbers") from None
-        if list(arr.shape) != list(tree.get("shape", arr.shape)):
-            raise FormError(f"{what}: ragged array")
-        return arr
-    if isinstance(tree, dict) and "f" in tree:
-        value = tree["f"]
-        if not isinstance(value, int | float) or isinstance(value, bool):
-            raise FormError(f"{what}: unreadable number")
-        return np.array(float(value))
-    if isinstance(tree, list):
-        items = [_real_array(t, what) for t in tree]
-        shapes = {a.shape for a in items}
-        if len(shapes) > 1:
-            raise FormError(f"{what}: ragged nested sequence")
-        return np.array(items, dtype=np.float64) if items else np.zeros(0)
-    raise FormError(f"{what}: expected numbers, got {describe_tree(tree)}")
-
-
-def _complex_array(tree, what: str) -> np.ndarray:
-    if isinstance(tree, dict) and "a" in tree:
-        if tree.get("dtype") == "c":
-            pairs = np.array(tree["a"], dtype=np.float64).reshape(-1, 2)
-            return (pairs[:, 0] + 1j * pairs[:, 1]).reshape(tree.get("shape", (-1,)))
-        return _real_array(tree, what).astype(complex)
-    if isinstance(tree, dict) and "c" in tree:
-        re, im = tree["c"]
-        return np.array(complex(float(re), float(im)))
-    if isinstance(tree, dict) and "f" in tree:
-        return _real_array(tree, what).astype(complex)
-    if isinstance(tree, list):
-        items = [_complex_array(t, what) for t in tree]
-        if any(a.ndim for a in items):
-            raise FormError(f"{what}: expected a flat sequence of numbers")
-        return np.array(items, dtype=complex) if items else np.zeros(0, dtype=complex)
-    raise FormError(f"{what}: expected numbers, got {describe_tree(tree)}")
-
-
-def _coefficient_list(items, what: str) -> np.ndarray:
-    """Polynomial coefficients of an encoded transfer function: plain numbers (or value trees)."""
-    if not isinstance(items, list):
-        raise FormError(f"{what}: unreadable transfer function coefficients")
-    out = []
-    for c in items:
-        if isinstance(c, int | float) and not isinstance(c, bool):
-            out.append(float(c))
-        else:
-            out.append(float(_real_array(c, what)))  # a value tree of one number
-    return np.array(out, dtype=np.float64)
-
-
-def _require_finite(arr: np.ndarray, what: str, names=None, rtol: float = 1e-6, atol: float = 1e-9) -> None:
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        idx = np.argwhere(bad)[0]
-        label = what
-        if names and arr.ndim == 1:
-            label = f"{what} component {idx[0]} ({names[idx[0]]})"
-        elif arr.ndim:
-            label = f"{what} entry {tuple(int(i) for i in idx)}"
-        raise FormError(f"{label} is {arr[tuple(idx)]}, not a finite number",
-                        nonfinite=NonFinite(arr.copy(), what, rtol, atol, names))
 
 
 class Form(ABC):
@@ -252,14 +80,14 @@ class Real(Form):
     def read(self, tree, what="the result"):
         if not (isinstance(tree, dict) and "f" in tree):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
-        arr = _real_array(tree, what)
-        _require_finite(arr, what, rtol=self.rtol, atol=self.atol)
+        arr = read_real_array(tree, what)
+        require_finite_array(arr, what, rtol=self.rtol, atol=self.atol)
         return float(arr)
 
     def compare(self, got, expected):
         if abs(got - expected) <= self.atol + self.rtol * abs(expected):
             return None
-        return Mismatch("value", _fmt(expected), _fmt(got))
+        return Mismatch("value", format_value(expected), format_value(got))
 
 
 @dataclass(frozen=True)
@@ -286,11 +114,11 @@ class Vector(Form):
     def read(self, tree, what="the result", length=None):
         if not (isinstance(tree, list) or isinstance(tree, dict) and "a" in tree):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
-        arr = _real_array(tree, what)
+        arr = read_real_array(tree, what)
         n = length or self.length
         if arr.ndim != 1 or (n is not None and arr.shape[0] != n):
             raise FormError(f"{what}: expected {self.describe()}, got shape {arr.shape}")
-        _require_finite(arr, what, self.names, self.rtol, self.atol)
+        require_finite_array(arr, what, self.names, self.rtol, self.atol)
         return arr
 
     def compare(self, got, expected):
@@ -302,7 +130,7 @@ class Vector(Form):
             return None
         i = int(np.argmax(err))
         label = f"component {i}" + (f" ({self.names[i]})" if self.names and i < len(self.names) else "")
-        return Mismatch(label, _fmt(expected[i]), _fmt(got[i]), sample=i)
+        return Mismatch(label, format_value(expected[i]), format_value(got[i]), sample=i)
 
 
 @dataclass(frozen=True)
@@ -320,10 +148,10 @@ class Matrix(Form):
     def read(self, tree, what="the result"):
         if not (isinstance(tree, list) or isinstance(tree, dict) and "a" in tree):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
-        arr = _real_array(tree, what)
+        arr = read_real_array(tree, what)
         if arr.shape != tuple(self.shape):
             raise FormError(f"{what}: expected {self.describe()}, got shape {arr.shape}")
-        _require_finite(arr, what, rtol=self.rtol, atol=self.atol)
+        require_finite_array(arr, what, rtol=self.rtol, atol=self.atol)
         return arr
 
     def compare(self, got, expected):
@@ -333,7 +161,7 @@ class Matrix(Form):
         if np.all(err <= 0):
             return None
         idx = np.unravel_index(int(np.argmax(err)), err.shape)
-        return Mismatch(f"entry {tuple(int(i) for i in idx)}", _fmt(expected[idx]), _fmt(got[idx]))
+        return Mismatch(f"entry {tuple(int(i) for i in idx)}", format_value(expected[idx]), format_value(got[idx]))
 
 
 @dataclass(frozen=True)
@@ -348,10 +176,10 @@ class Trajectory(Form):
         return "a trajectory"
 
     def read(self, tree, what="the trajectory"):
-        arr = _real_array(tree, what)
+        arr = read_real_array(tree, what)
         if arr.ndim != 2:
             raise FormError(f"{what}: expected a 2-D array of states, got shape {arr.shape}")
-        _require_finite(arr, what, self.names, self.rtol, self.atol)
+        require_finite_array(arr, what, self.names, self.rtol, self.atol)
         return arr
 
     def compare(self, got, expected):
@@ -364,8 +192,8 @@ class Trajectory(Form):
             return None
         k, j = np.unravel_index(int(np.argmax(err)), err.shape)
         name = self.names[j] if self.names and j < len(self.names) else f"state {j}"
-        return Mismatch(f"{name} at output step {k}", _fmt(expected[k, j]), _fmt(got[k, j]), sample=int(k),
-                        quantity=name)
+        return Mismatch(f"{name} at output step {k}", format_value(expected[k, j]), format_value(got[k, j]),
+                        sample=int(k), quantity=name)
 
 
 @dataclass(frozen=True)
@@ -425,7 +253,7 @@ class ComplexSet(Form):
     def read(self, tree, what="the result"):
         if not (isinstance(tree, list) or isinstance(tree, dict) and "a" in tree):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
-        arr = _complex_array(tree, what).ravel()
+        arr = read_complex_array(tree, what).ravel()
         if not np.all(np.isfinite(arr)):
             raise FormError(f"{what}: contains a value that is not finite",
                             nonfinite=NonFinite(arr.copy(), what, self.rtol, self.atol))
@@ -441,7 +269,7 @@ class ComplexSet(Form):
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols, strict=True):
             if cost[r, c] > self.atol + self.rtol * abs(expected[c]):
-                return Mismatch("value", _fmt(expected[c]), _fmt(got[r]))
+                return Mismatch("value", format_value(expected[c]), format_value(got[r]))
         return None
 
 
@@ -458,10 +286,10 @@ class TransferFunction(Form):
     def read(self, tree, what="the result"):
         if not (isinstance(tree, dict) and "tf" in tree):
             raise FormError(f"{what}: expected {self.describe()}, got {describe_tree(tree)}")
-        num = _coefficient_list(tree["tf"].get("num", []), what)
-        den = _coefficient_list(tree["tf"].get("den", []), what)
-        _require_finite(num, what + " (numerator)", rtol=self.rtol, atol=0.0)
-        _require_finite(den, what + " (denominator)", rtol=self.rtol, atol=0.0)
+        num = read_coefficients(tree["tf"].get("num", []), what)
+        den = read_coefficients(tree["tf"].get("den", []), what)
+        require_finite_array(num, what + " (numerator)", rtol=self.rtol, atol=0.0)
+        require_finite_array(den, what + " (denominator)", rtol=self.rtol, atol=0.0)
         if den.size == 0 or not np.any(den):
             raise FormError(f"{what}: the denominator is zero")
         return num, den
@@ -473,7 +301,7 @@ class TransferFunction(Form):
             g = np.polyval(num, s) / np.polyval(den, s)
             e = np.polyval(enum, s) / np.polyval(eden, s)
             if not abs(g - e) <= self.rtol * abs(e) + 1e-12:
-                return Mismatch(f"value at s = {_fmt(s)}", _fmt(e), _fmt(g))
+                return Mismatch(f"value at s = {format_value(s)}", format_value(e), format_value(g))
         return None
 
 

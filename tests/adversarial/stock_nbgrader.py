@@ -229,7 +229,7 @@ def _exec_as_nobody(cmd: list[str]) -> None:
     Root's home (which holds the Python installation here) is not traversable by nobody; as in the
     sandbox, it is covered by an empty filesystem with only the installation visible again.
     """
-    from autograder.sandbox_child import _die_with_parent, hide_paths
+    from autograder.sandbox.child import _die_with_parent, hide_paths
 
     base = str(Path(sys.base_prefix).resolve())
     plan = [[str(h), [base]] for h in map(Path, ("/root", "/home")) if h in Path(base).parents]

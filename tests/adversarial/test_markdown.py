@@ -181,7 +181,11 @@ def test_an_ordinary_answer_keeps_its_links_and_formatting(markdown_class, page)
     assert "https://example.org/notes?ch=0#energy" in hrefs
     assert "mailto:ada@example.org" in hrefs and "#top" in hrefs
     assert "<em>conserved</em>" in html
-    assert "\\dot\\theta^2" in html  # the maths is left for MathJax
+    if page == "formgrader":
+        assert "\\dot\\theta^2" in html  # the maths is left for the Jupyter server's MathJax
+    else:  # feedback writes it as MathML (autograder.feedback_math): theta with a dot over it, squared
+        assert "<msup><mover><mi>\u03b8</mi><mo>\u02d9</mo></mover><mn>2</mn></msup>" in html
+        assert "\\dot\\theta" not in html
 
 
 def test_slow_markdown_is_shown_as_typed_in_a_preformatted_block(markdown_class):
@@ -194,24 +198,24 @@ def test_slow_markdown_is_shown_as_typed_in_a_preformatted_block(markdown_class)
 def test_feedback_generation_has_a_deadline_and_the_others_go_on(markdown_class, monkeypatch, capsys):
     # A render that never ends (simulated: the forked feedback process sleeps) is stopped at the deadline;
     # its stale page is removed and the other student's feedback is written.
-    import autograder.grading as grading
+    import autograder.grading.feedback as feedback
 
     out = markdown_class["out"]
-    real = grading._feedback_one
+    real = feedback.feedback_one
 
     def stuck_or_real(args):
         if args[2] == "linker":
             time.sleep(3600)
         return real(args)
 
-    monkeypatch.setattr(grading, "_feedback_one", stuck_or_real)
+    monkeypatch.setattr(feedback, "feedback_one", stuck_or_real)
     stale = out / "feedback" / "linker" / ASSIGNMENT / f"{NOTEBOOK}.html"
     fresh = out / "feedback" / "plain" / ASSIGNMENT / f"{NOTEBOOK}.html"
     assert stale.exists()
     fresh.unlink()
     t0 = time.monotonic()
-    results = grading._feedback(out, ASSIGNMENT, ["linker", "plain"], f"sqlite:///{out / 'gradebook.db'}", 2,
-                                seconds_per_notebook=30)
+    results = feedback.write_feedback(out, ASSIGNMENT, ["linker", "plain"], f"sqlite:///{out / 'gradebook.db'}",
+                                      2, seconds_per_notebook=30)
     elapsed = time.monotonic() - t0
     assert [(s, ok) for s, ok, _ in results] == [("linker", False), ("plain", True)]
     assert "longer than 30 s" in results[0][2]

@@ -1,8 +1,8 @@
 """The report channel's boundary, without a sandbox: forged lines and value trees never crash the grader.
 
 A student's code can write anything on the report pipe.  The grader's side must turn any line into
-a well-formed report or drop it (:func:`autograder.sandbox._parse_report`), rebuild every output
-from plain data (:func:`autograder.sandbox._clean_tree`), and then judge the rebuilt outputs of
+a well-formed report or drop it (:func:`autograder.sandbox.reports.parse_report`), rebuild every output
+from plain data (:func:`autograder.sandbox.reports.clean_output`), and then judge the rebuilt outputs of
 *every* registered exercise without raising: a malformed answer scores zero with a message.
 """
 
@@ -15,7 +15,7 @@ import pytest
 
 from autograder import registry
 from autograder.checks import judge
-from autograder.sandbox import _clean_output, _clean_tree, _parse_report
+from autograder.sandbox.reports import clean_output, clean_tree, parse_report
 
 DEEP = b"[" * 100000 + b"]" * 100000
 
@@ -38,13 +38,13 @@ FORGED_LINES = [
 
 @pytest.mark.parametrize("line", FORGED_LINES, ids=range(len(FORGED_LINES)))
 def test_malformed_report_lines_are_dropped(line):
-    assert _parse_report(line) is None
+    assert parse_report(line) is None
 
 
 def test_well_formed_reports_pass():
-    assert _parse_report(b'{"ev": "cell_start", "i": 3, "j": 0, "line": 1}') == {"ev": "cell_start", "i": 3,
+    assert parse_report(b'{"ev": "cell_start", "i": 3, "j": 0, "line": 1}') == {"ev": "cell_start", "i": 3,
                                                                                   "j": 0, "line": 1}
-    assert _parse_report(b'{"ev": "result", "ex": "pendulum_rhs", "outputs": []}')["ex"] == "pendulum_rhs"
+    assert parse_report(b'{"ev": "result", "ex": "pendulum_rhs", "outputs": []}')["ex"] == "pendulum_rhs"
 
 
 # Trees a forger may send, and what the grader must make of them.
@@ -74,13 +74,13 @@ MALFORMED = [
 
 @pytest.mark.parametrize("tree", MALFORMED, ids=range(len(MALFORMED)))
 def test_malformed_value_trees_are_rebuilt_as_malformed(tree):
-    assert _clean_tree(tree) == {"x": "malformed value"}
+    assert clean_tree(tree) == {"x": "malformed value"}
 
 
 def test_deep_and_long_trees_are_cut():
     deep = [[[[[[[[[[[[{"f": 1.0}]]]]]]]]]]]]
-    assert "nested too deeply" in json.dumps(_clean_tree(deep))
-    assert _clean_tree([{"f": 1.0}] * 300000) == {"x": "sequence too long"}
+    assert "nested too deeply" in json.dumps(clean_tree(deep))
+    assert clean_tree([{"f": 1.0}] * 300000) == {"x": "sequence too long"}
 
 
 def test_well_formed_trees_come_back_as_plain_data():
@@ -88,31 +88,31 @@ def test_well_formed_trees_come_back_as_plain_data():
             {"a": [[1, 2], [3, 4]], "dtype": "f", "shape": [2, 2]},
             {"a": [[1.0, 2.0]], "dtype": "c", "shape": [1]},
             {"tf": {"num": [1.0], "den": [1.0, 2.0, 5.0]}}]
-    clean = _clean_tree(tree)
+    clean = clean_tree(tree)
     assert clean[0] == {"f": 1.0} and type(clean[0]["f"]) is float
     assert clean[1:6] == tree[1:6]
     assert clean[6] == {"a": [[1.0, 2.0], [3.0, 4.0]], "dtype": "f", "shape": [2, 2]}
     assert clean[7] == {"a": [[1.0, 2.0]], "dtype": "c", "shape": [1]}
     assert clean[8] == tree[8]
-    assert math.isnan(_clean_tree({"f": float("nan")})["f"])  # finiteness is the form's verdict
+    assert math.isnan(clean_tree({"f": float("nan")})["f"])  # finiteness is the form's verdict
 
 
 def test_outputs_that_are_not_outputs_become_errors():
-    assert _clean_output({"ok": {"f": 2.0}, "score": 3}) == {"ok": {"f": 2.0}}
-    assert _clean_output({"error": ["x"] * 10**4})["error"].startswith("['x'")
-    assert "error" in _clean_output({"passed": True})
-    assert "error" in _clean_output(7)
+    assert clean_output({"ok": {"f": 2.0}, "score": 3}) == {"ok": {"f": 2.0}}
+    assert clean_output({"error": ["x"] * 10**4})["error"].startswith("['x'")
+    assert "error" in clean_output({"passed": True})
+    assert "error" in clean_output(7)
 
 
 HOSTILE_OUTPUTS = [
-    *({"ok": _clean_tree(t)} for t in MALFORMED[:6]),
+    *({"ok": clean_tree(t)} for t in MALFORMED[:6]),
     {"ok": {"x": "Anything"}},
     {"ok": {"f": float("nan")}},
     {"ok": {"f": float("inf")}},
     {"ok": {"a": [], "dtype": "f", "shape": [0]}},
     {"ok": {"a": [[1.0]], "dtype": "f", "shape": [1, 1]}},
     {"ok": {"c": [1e308, -1e308]}},
-    {"ok": _clean_tree([[[[[[[[[[{"f": 1.0}]]]]]]]]]])},
+    {"ok": clean_tree([[[[[[[[[[{"f": 1.0}]]]]]]]]]])},
     {"ok": {"tf": {"num": [0.0], "den": [0.0]}}},
     {"ok": {"tf": {"num": [], "den": []}}},
     {"ok": []},

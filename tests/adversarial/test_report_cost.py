@@ -81,19 +81,19 @@ def test_three_64_mib_lines_of_nested_json_cost_the_grader_little_and_fail_only_
 
 
 def test_the_cost_of_a_line_is_bounded_before_it_is_parsed():
-    from autograder.sandbox import _MAX_DEPTH, _MAX_LINE, _parse_report, _report_cost
+    from autograder.sandbox.reports import MAX_DEPTH, MAX_LINE, parse_report, report_cost
 
     ok = b'{"ev": "result", "ex": "f", "outputs": [{"ok": {"a": [[1.0, 2.0]], "dtype": "f", "shape": [1, 2]}}]}'
-    assert _report_cost(ok) is None and _parse_report(ok)["ex"] == "f"
-    too_long = b'{"ev": "x", "s": "' + b"a" * _MAX_LINE + b'"}'
-    assert "MiB" in _report_cost(too_long)
-    too_deep = b'{"ev": "x", "v": ' + b"[" * (_MAX_DEPTH + 1) + b"]" * (_MAX_DEPTH + 1) + b"}"
-    assert "nested" in _report_cost(too_deep)
-    assert _parse_report(too_deep) is None
+    assert report_cost(ok) is None and parse_report(ok)["ex"] == "f"
+    too_long = b'{"ev": "x", "s": "' + b"a" * MAX_LINE + b'"}'
+    assert "MiB" in report_cost(too_long)
+    too_deep = b'{"ev": "x", "v": ' + b"[" * (MAX_DEPTH + 1) + b"]" * (MAX_DEPTH + 1) + b"}"
+    assert "nested" in report_cost(too_deep)
+    assert parse_report(too_deep) is None
     objects = b'{"ev": "x", "v": [' + b'{"f": 1},' * 150_000 + b"0]}"  # 1.3 MiB, under the size bound
-    assert "objects" in _report_cost(objects)
+    assert "objects" in report_cost(objects)
     values = b'{"ev": "x", "v": [' + b"1," * 1_500_000 + b"0]}"  # 2.9 MiB of small numbers
-    assert "values" in _report_cost(values)
+    assert "values" in report_cost(values)
     # brackets inside a string neither nest nor count as depth
     quoted = json.dumps({"ev": "cell_end", "i": 0, "error": "[" * 1000 + '\\"{' * 100}).encode()
-    assert _report_cost(quoted) is None and _parse_report(quoted)["i"] == 0
+    assert report_cost(quoted) is None and parse_report(quoted)["i"] == 0

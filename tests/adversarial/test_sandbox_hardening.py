@@ -154,7 +154,7 @@ def test_an_unprivileged_graders_sandbox_is_hardened_the_same_way():
 
 def test_the_filter_is_defined_for_both_architectures_the_course_runs_on():
     """x86_64 and aarch64 get a filter denying the same calls (by their own numbers), and nothing else is guessed."""
-    from autograder.sandbox_child import DENIED_SYSCALLS, seccomp_program
+    from autograder.sandbox.child import DENIED_SYSCALLS, seccomp_program
 
     for machine, col in (("x86_64", 0), ("aarch64", 1)):
         program = seccomp_program(machine)

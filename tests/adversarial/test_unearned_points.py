@@ -18,7 +18,7 @@ side of that rule is checked too: the reference still earns full marks under a g
 function of no varying input may still answer with a constant, and every catalogued misconception
 still loses points, as ``dyncourse validate`` checks them.
 
-This is the judge the grader runs on the sandbox's outputs (:func:`autograder.grading._judge`); the
+This is the judge the grader runs on the sandbox's outputs (:func:`autograder.grading.one_submission.judge_answer`); the
 outputs are produced in this process (:func:`autograder.checks.run_locally`), which changes nothing
 about the scoring.
 """

@@ -18,7 +18,8 @@ from course.coordinates import cylindrical_acceleration
 
 A = "01-coordinates"
 NB = COURSE_ROOT / "source" / A / f"{A}.ipynb"
-REFERENCE_MODULES = ("course.coordinates", "course.bowl")
+# Every course module that holds a reference.
+REFERENCE_MODULES = sorted({ex.reference.split(":")[0] for ex in registry.all_exercises().values()})
 
 # Appended to a copy of the notebook: report the worked examples' numbers as JSON.
 PROBE = """
@@ -70,18 +71,15 @@ def test_no_reference_module_is_imported_by_the_notebook():
     assert setup.metadata["nbgrader"]["grade_id"] == "setup" and setup.metadata["nbgrader"]["locked"]
 
 
-def test_points_in_the_introduction_match_the_registry_and_the_check_cells():
+def test_points_in_the_introduction_match_the_registry_and_add_up():
     nb = nbformat.read(NB, as_version=4)
     intro = nb.cells[0].source
     table = dict(re.findall(r"\| `(\w+)` \| (\d+) \|", intro))
     exercises = {ex.function: ex for ex in registry.by_assignment(A)}
     assert {k: int(v) for k, v in table.items()} == {k: ex.points for k, ex in exercises.items()}
     graded = [c.metadata["nbgrader"] for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade")]
-    checks = {m["grade_id"][len("test_"):]: m["points"] for m in graded if m["grade_id"].startswith("test_")}
-    assert checks == {k: ex.points for k, ex in exercises.items()}
     total = sum(m["points"] for m in graded)
     assert f"**{total:g} points** in all" in intro
-    assert total == 16
 
 
 @pytest.mark.slow
@@ -128,10 +126,10 @@ def test_the_bowl_run_conserves_its_integrals_and_turns_where_energy_says(run):
 
 def test_the_sph2cart_note_claims_only_what_the_guide_says():
     """Issue 11: the guide says only that its states were "two angles and a vector"; neither the notebook nor
-    erratum coordinates:3 may say what its third column was. Both must still give the right conventions."""
+    erratum ch01:3 may say what its third column was. Both must still give the right conventions."""
     nb = nbformat.read(NB, as_version=4)
     text = " ".join(c.source for c in nb.cells if c.cell_type == "markdown")
-    erratum = (COURSE_ROOT.parent / "course" / "errata" / "coordinates.md").read_text(encoding="utf-8")
+    erratum = (COURSE_ROOT.parent / "course" / "errata" / "ch01_coordinates.md").read_text(encoding="utf-8")
     for source in (text, erratum):
         flat = " ".join(source.replace(">", " ").split())
         assert "third state (a rate)" not in flat and "passes the third state" not in flat

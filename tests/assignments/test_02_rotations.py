@@ -77,8 +77,7 @@ def test_validate_solution_full_release_zero_misconceptions_lose_points():
     kinds = {f.expectation for f in findings}
     assert {"solution scores full marks", "released stub scores zero", "misconception loses points"} <= kinds
     graded = {f.subject for f in findings if f.expectation == "solution scores full marks"}
-    assert graded == {"rot1", "rot2", "rot3", "R313", "R321", "euler313_rates", "euler321_rates",
-                      "attitude313_rhs"}
+    assert graded == {ex.id for ex in registry.by_assignment(A)}
 
 
 def test_single_axis_solutions_are_scipys_active_matrices_transposed(sol):

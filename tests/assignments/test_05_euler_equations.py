@@ -76,7 +76,7 @@ def test_validate_solution_full_release_zero_misconceptions_lose_points():
     bad = [f for f in findings if not f.ok]
     assert not bad, "\n".join(f"{f.subject}: {f.expectation}: {f.detail}" for f in bad)
     graded = {f.subject for f in findings if f.expectation == "solution scores full marks"}
-    assert graded == {"principal_moments", "euler_rhs", "top_rhs", "top_initial_state", "top_invariants"}
+    assert graded == {ex.id for ex in registry.by_assignment(A)}
     assert sum(f.expectation == "misconception loses points" for f in findings) >= 10
 
 
@@ -162,7 +162,7 @@ def test_the_numbers_the_notebook_states_about_the_guides_gyroscope(sol):
 
 
 def test_the_notebooks_guide_program_is_the_catalogued_seed_misconception():
-    from autograder.misconceptions.heavy_top import top_rhs_seed_program
+    from autograder.misconceptions.ch05_euler_equations import top_rhs_seed_program
 
     source = next(c.source for c in _cells() if c.cell_type == "code" and "def guide_top_rhs" in c.source)
     ns: dict = {"math": math}

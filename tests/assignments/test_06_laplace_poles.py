@@ -125,12 +125,9 @@ def test_notebook_structure():
         assert "course.laplace" not in c.source and "course.vibration" not in c.source
         if "widgets" in c.source or "sympy" in c.source:
             assert SKIP_TAG in c.metadata.get("tags", []), c.source[:60]
-    # Check cells carry the registry's points, and the introduction's total is right.
-    points = {c.metadata["nbgrader"]["grade_id"]: c.metadata["nbgrader"]["points"] for c in cells
-              if c.metadata.get("nbgrader", {}).get("grade")}
-    for ex in registry.by_assignment(A):
-        assert points[ex.grade_id] == ex.points
-    assert sum(points.values()) == 16 and "**16 points**" in cells[0].source
+    # The introduction's total is the graded cells' (that they carry the declared points is test_course's).
+    points = [c.metadata["nbgrader"]["points"] for c in cells if c.metadata.get("nbgrader", {}).get("grade")]
+    assert f"**{sum(points):g} points**" in cells[0].source
     assert any("pole_zero_plotter()" in c.source for c in code_cells)
 
 
@@ -143,6 +140,18 @@ def test_the_pole_to_damping_inversion_is_left_to_derive_before_the_exercise():
     for formula in ("\\omega_n = |s|", "\\zeta = -\\frac{\\operatorname{Re}s}{|s|}", "-\\operatorname{Re}s/|s|"):
         assert formula not in before, formula
     assert "\\omega_n = |s|" in after  # and it is explained once the check has run
+
+
+def test_the_overshoot_is_left_to_derive_before_the_exercise():
+    cells = _cells()
+    check = next(i for i, c in enumerate(cells)
+                 if c.metadata.get("nbgrader", {}).get("grade_id") == "test_step_overshoot")
+    before = "\n".join(c.source for c in cells[:check] if "### BEGIN SOLUTION" not in c.source)
+    after = "\n".join(c.source for c in cells[check + 1:])
+    # (t = pi/omega_d is stated before, as the impulse response's zero crossing; the peak value is not.)
+    for formula in ("M = e^", "e^{\\pi\\sigma", "\\sqrt{1 - \\zeta^2}}\\right)"):
+        assert formula not in before, formula
+    assert "M = e^{\\pi\\sigma/\\omega_d}" in after  # and it is explained once the check has run
 
 
 # --- the notebook's worked example and claims against independent truth --------------------------------

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import importlib.util
 import re
 from pathlib import Path
@@ -28,7 +29,7 @@ SYLLABUS = {
                            "propeller_tip_acceleration"],
     "05-euler-equations": ["principal_moments", "euler_rhs", "top_rhs", "top_initial_state", "top_invariants"],
     "06-laplace-poles": ["mck_transfer_function", "poles_and_zeros", "pole_stability", "damping_from_pole",
-                         "impulse_response"],
+                         "impulse_response", "step_overshoot"],
     "07-harmonic-response": ["mck_rhs", "natural_frequency", "damping_ratio", "damping_type", "free_response",
                              "steady_state_amplitude_phase", "log_decrement", "transmissibility"],
 }
@@ -45,20 +46,56 @@ def test_the_course_has_the_eight_assignments_of_the_syllabus():
     assert assignment_ids() == sorted(SYLLABUS)
 
 
+def test_the_syllabus_names_every_registered_exercise_and_nothing_else():
+    registered = {a: sorted(ex.function for ex in registry.by_assignment(a)) for a in assignment_ids()}
+    for assignment in sorted(set(SYLLABUS) | set(registered)):
+        listed, declared = set(SYLLABUS.get(assignment, [])), set(registered.get(assignment, []))
+        assert listed == declared, (f"{assignment}: registered but not in SYLLABUS {sorted(declared - listed)}, "
+                                    f"in SYLLABUS but not registered {sorted(listed - declared)}")
+
+
+def _graded_cells(folder: Path) -> dict:
+    cells = [c for nb in sorted(folder.glob("*.ipynb")) for c in nbformat.read(nb, as_version=4).cells]
+    return {c.metadata["nbgrader"]["grade_id"]: c for c in cells if c.metadata.get("nbgrader", {}).get("grade_id")}
+
+
+def _def_line(source: str, function: str) -> str:
+    """``function(a, b)`` as the cell's ``def`` statement spells it (parsed, so layout does not matter)."""
+    defs = [n for n in ast.parse(source).body if isinstance(n, ast.FunctionDef) and n.name == function]
+    assert len(defs) == 1, f"the cell defines {function} {len(defs)} times"
+    return f"{function}({ast.unparse(defs[0].args)})"
+
+
 @pytest.mark.parametrize("assignment", sorted(SYLLABUS))
-def test_every_graded_function_is_registered_and_has_its_cells(assignment):
+def test_the_notebook_and_the_declarations_agree(assignment):
+    """The source notebook has a solution cell and a check cell for each declared exercise and for
+    nothing else; the ``def`` line has the signature the registry reads off the reference, above the
+    solution region; the check cell calls the check and carries the declared points."""
     exercises = {ex.function: ex for ex in registry.by_assignment(assignment)}
-    missing = [f for f in SYLLABUS[assignment] if f not in exercises]
-    assert not missing, f"{assignment}: no exercise for {missing}"
-    cells = [c for nb in (COURSE_ROOT / "source" / assignment).glob("*.ipynb")
-             for c in nbformat.read(nb, as_version=4).cells]
-    ids = {c.metadata.get("nbgrader", {}).get("grade_id"): c for c in cells}
-    for ex in exercises.values():
-        assert ex.grade_id in ids, f"{assignment}: no check cell {ex.grade_id}"
-        sol = ids.get(ex.solution_id)
-        assert sol is not None, f"{assignment}: no solution cell {ex.solution_id}"
+    cells = _graded_cells(COURSE_ROOT / "source" / assignment)
+    checked = {gid[len("test_"):] for gid in cells if gid.startswith("test_")}
+    solved = {gid[len("solution_"):] for gid in cells if gid.startswith("solution_")}
+    assert checked == set(exercises), f"check cells {sorted(checked)} vs declared {sorted(exercises)}"
+    assert solved == set(exercises), f"solution cells {sorted(solved)} vs declared {sorted(exercises)}"
+    for name, ex in exercises.items():
+        sol, test = cells[ex.solution_id], cells[ex.grade_id]
         head = sol.source.split("### BEGIN SOLUTION")[0]
-        assert re.search(rf"def {re.escape(ex.function)}\(", head), f"the def line of {ex.function} is not visible"
+        assert "### BEGIN SOLUTION" in sol.source and f"def {name}(" in head, f"the def line of {name} is not visible"
+        assert _def_line(sol.source, name) == ex.signature
+        assert f'check("{name}", {name})' in test.source, name
+        assert test.metadata["nbgrader"]["points"] == ex.points, name
+
+
+@pytest.mark.slow
+def test_every_released_stub_keeps_the_signature_of_the_reference(tmp_path):
+    from autograder.grading import prepare_course
+
+    for assignment in assignment_ids():
+        cells = _graded_cells(prepare_course(assignment, tmp_path))
+        for ex in registry.by_assignment(assignment):
+            stub = cells[ex.solution_id].source
+            assert "BEGIN SOLUTION" not in stub and "NotImplementedError" in stub, ex.id
+            assert _def_line(stub, ex.function) == ex.signature, ex.id
 
 
 @pytest.mark.parametrize("path", _source_notebooks(), ids=lambda p: p.parent.name)

@@ -55,3 +55,19 @@ def graded_class(course_src, released, tmp_path_factory) -> GradedClass:
     return GradedClass(course_src, subs, out, released_nb, rc, stdout, stderr, rows, seed)
 
 
+@pytest.fixture(scope="module")
+def chromium():
+    """Headless Chromium for the browser tests of this folder (skipped, saying why, where it cannot run)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "widgets"))
+    import browser  # the JupyterLab + Chromium harness of the widget tests
+
+    reason = browser.chromium_missing_reason()
+    if reason is not None:
+        pytest.skip(reason)
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        chrome = browser.launch_chromium(pw)
+        yield chrome
+        chrome.close()
+

@@ -204,8 +204,10 @@ def write_source_course(root: Path, solutions: dict[str, str] | None = None, *, 
         cells.append(au.solution(fn, solutions[fn]))
         check = au.check_cell(fn, points[fn])
         if fn == "pendulum_period":
+            # a hidden region may hold only comments (code there is refused at release, as the grader
+            # never runs a check cell); it must still never reach a student, in the release or feedback
             check.source += ("\n### BEGIN HIDDEN TESTS\n"
-                             f"assert pendulum_period(0.01, {{'g': 9.81, 'l': 1.0}}) > 0  # {HIDDEN_MARKER}\n"
+                             f"# a note for graders only: {HIDDEN_MARKER}\n"
                              "### END HIDDEN TESTS")
         cells.append(check)
     cells.append(au.code("from dyncourse.widgets import pendulum_explorer\npendulum_explorer()", skip=True))

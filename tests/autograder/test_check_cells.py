@@ -16,10 +16,20 @@ def test_the_generated_check_cell_is_accepted():
     assert check_cell_problem(au.check_cell("pendulum_rhs", 3)) is None
 
 
-def test_a_hidden_test_region_is_accepted():
+def test_a_hidden_test_is_refused_like_any_other_test():
+    # nbgrader strips the region from the release and the sealed grader never runs a check cell: an
+    # assert there would be silently ignored
     cell = au.check_cell("pendulum_period", 3)
     cell.source += ("\n### BEGIN HIDDEN TESTS\nassert pendulum_period(0.1, {'g': 9.81, 'l': 1.0}) > 0\n"
                     "### END HIDDEN TESTS")
+    problem = check_cell_problem(cell)
+    assert "assert pendulum_period" in problem and "hidden-test region" in problem
+    assert "autograder/exercises/" in problem
+
+
+def test_a_hidden_test_region_of_comments_only_is_accepted():
+    cell = au.check_cell("pendulum_period", 3)
+    cell.source += "\n### BEGIN HIDDEN TESTS\n# nothing hidden this term\n### END HIDDEN TESTS"
     assert check_cell_problem(cell) is None
 
 

@@ -255,7 +255,7 @@ def test_vectors_that_are_not_time_series_still_name_the_component():
 
 
 def test_the_two_exponential_formula_is_named_although_it_is_nan_at_critical_damping():
-    from autograder.misconceptions.vibration import free_two_exponentials
+    from autograder.misconceptions.ch07_harmonic_response import free_two_exponentials
 
     ex = get("free_response")
     cases = ex.make_cases(SEED)
@@ -269,7 +269,7 @@ def test_the_two_exponential_formula_is_named_although_it_is_nan_at_critical_dam
 
 
 def test_a_different_non_finite_answer_is_not_given_that_name():
-    from autograder.misconceptions.vibration import free_two_exponentials
+    from autograder.misconceptions.ch07_harmonic_response import free_two_exponentials
 
     ex = get("free_response")
     cases = ex.make_cases(SEED)

@@ -52,19 +52,6 @@ async (path) => {
 
 
 @pytest.fixture(scope="module")
-def chromium():
-    reason = browser.chromium_missing_reason()
-    if reason:
-        pytest.skip(reason)
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as pw:
-        b = browser.launch_chromium(pw)
-        yield b
-        b.close()
-
-
-@pytest.fixture(scope="module")
 def released_root(tmp_path_factory) -> Path:
     """A Lab root holding every chapter's released notebook, and the old-style control copy."""
     course = tmp_path_factory.mktemp("course")

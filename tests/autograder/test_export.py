@@ -279,3 +279,40 @@ def test_exports_neutralise_formulas_in_ids_and_names(graded_class, tmp_path):
         if fmt == "canvas":
             assert "'@SUM(1+1), =cmd|' /C calc'!A0" in fields  # "last, first" as one quoted field
             assert "'+1@example.edu" in fields and "'-2+3" in fields
+
+
+def test_canvas_file_has_one_column_per_assignment(tmp_path):
+    """Two assignments, one with a Canvas id and one without, a student who handed in only one of them.
+
+    The gradebook is written here with nbgrader's own API (the records ``dyncourse grade`` and
+    ``nbgrader db student import`` leave: assignments, notebooks, grade cells, students, submissions).
+    """
+    from nbgrader.api import Gradebook
+
+    from autograder.export import export
+
+    out = tmp_path / "out"
+    out.mkdir()
+    scores = {("first", "ann"): 3.5, ("first", "bo"): 1.0, ("second", "ann"): 6.0}  # bo skipped "second"
+    maxima = {"first": 4.0, "second": 6.5}
+    with warnings.catch_warnings(), Gradebook(f"sqlite:///{out / 'gradebook.db'}") as gb:
+        warnings.simplefilter("ignore")
+        for name, top in maxima.items():
+            gb.add_assignment(name)
+            gb.add_notebook(name, name)
+            gb.add_grade_cell("test_f", name, name, max_score=top, cell_type="code")
+        gb.add_student("ann", first_name="Ann", last_name="Ada", email="ann@example.edu", lms_user_id="77")
+        gb.add_student("bo")  # not on the roster: no names, no Canvas id, no login
+        for (name, student), score in scores.items():
+            gb.add_submission(name, student)
+            grade = gb.find_grade("test_f", name, name, student)
+            grade.auto_score, grade.needs_manual_grade = score, False
+        gb.db.commit()
+
+    target = tmp_path / "canvas.csv"
+    export(out, fmt="canvas", to=target, canvas_ids={"second": "555"}, refresh=False)
+    header, possible, *rows = _canvas_rows(target)
+    assert header == [*CANVAS_FIXED, "first", "second (555)"]  # no id: Canvas makes a new column for it
+    assert possible == ["Points Possible", "", "", "", "", "4", "6.5"]
+    assert rows == [["Ada, Ann", "77", "ann", "ann@example.edu", "", "3.5", "6"],
+                    ["bo", "", "bo", "", "", "1", ""]]  # blank: nothing handed in, Canvas leaves the cell

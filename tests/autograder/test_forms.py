@@ -1,6 +1,6 @@
 """Output forms: sanitising value trees and the equivalences that are not errors.
 
-Value trees are made with the sandbox's real encoder (:func:`autograder.sandbox_child.encode`) from
+Value trees are made with the sandbox's real encoder (:func:`dyncourse.values.encode`) from
 the Python objects a student could return, so these tests see exactly what the grader would see.
 """
 

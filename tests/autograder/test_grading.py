@@ -30,7 +30,7 @@ from fixture_course import (
     run_cli,
 )
 
-from autograder.misconceptions import pendulum as pendulum_mistakes
+from autograder.misconceptions import ch00_simulation as pendulum_mistakes
 from autograder.registry import get
 
 EXERCISES = ("pendulum_rhs", "pendulum_tension", "pendulum_period")
@@ -215,13 +215,13 @@ def test_student_html_is_escaped_in_the_autograded_notebook():
     import nbformat
 
     from autograder.authoring import manual_answer, markdown, notebook
-    from autograder.grading import _autograded_notebook, escape_student_html
+    from autograder.grading.autograded import autograded_notebook, escape_student_html
     from autograder.submission import released_layout
 
     released = notebook([markdown("Intro with <b>bold</b> markup"), manual_answer("answer_x", 2)])
     submitted = nbformat.from_dict(nbformat.reads(nbformat.writes(released), as_version=4))
     submitted.cells[1].source = "My answer <script>alert(1)</script> & <img src=x onerror=alert(2)>"
-    out = nbformat.reads(nbformat.writes(_autograded_notebook(submitted, released, released_layout(released), {})),
+    out = nbformat.reads(nbformat.writes(autograded_notebook(submitted, released, released_layout(released), {})),
                          as_version=4)
     assert out.cells[0].source == "Intro with <b>bold</b> markup"
     assert "<script>" not in out.cells[1].source and "<img" not in out.cells[1].source

@@ -140,19 +140,6 @@ def test_preparing_again_never_overwrites_the_students_notebook(course, tmp_path
 # In the browser: one JupyterLab per view
 
 
-@pytest.fixture(scope="module")
-def chromium():
-    reason = browser.chromium_missing_reason()
-    if reason is not None:
-        pytest.skip(reason)
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as pw:
-        chrome = browser.launch_chromium(pw)
-        yield chrome
-        chrome.close()
-
-
 def _open(chromium, server: browser.LabServer, relpath: str, shot: str, *, ready_js: str):
     """Open ``relpath`` and wait until ``ready_js`` (a page condition) holds, then take a screenshot.
 
@@ -195,6 +182,21 @@ _INSTRUCTOR_READY_JS = f"""
 """
 
 
+# Once the kernel's info and spec have arrived, JupyterLab's own handlers (registered on the same promises when
+# the kernel connected, so run before this continuation) have written them into the notebook's metadata:
+# whatever differed from the stored values has made the notebook dirty by now (test_clean_open_browser.py
+# shows it does, with a control notebook).
+_SETTLED_DIRTY_JS = """
+async () => {
+  const panel = window.jupyterapp.shell.currentWidget;
+  await panel.sessionContext.session.kernel.info;
+  await panel.sessionContext.session.kernel.spec;
+  await new Promise((resolve) => setTimeout(resolve, 0));
+  return panel.context.model.dirty;
+}
+"""
+
+
 @pytest.mark.browser
 @pytest.mark.slow
 def test_student_view_hides_the_instructor_tools_and_keeps_validate(course, chromium, tmp_path):
@@ -204,6 +206,8 @@ def test_student_view_hides_the_instructor_tools_and_keeps_validate(course, chro
     with browser.LabServer(work, config_dir=config) as server:
         context, page = _open(chromium, server, NB_REL, "lab-student-view", ready_js=_STUDENT_READY_JS)
         try:
+            # the student's copy of the release opens without the unsaved marker
+            assert page.evaluate(_SETTLED_DIRTY_JS) is False
             view = page.evaluate(_VIEW_JS)
             assert view["title"] == f"{NOTEBOOK}.ipynb"
             text = "\n".join(view["sources"])

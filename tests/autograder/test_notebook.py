@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from autograder.checks import CheckResult
-from autograder.misconceptions import pendulum as mistakes
+from autograder.misconceptions import ch00_simulation as mistakes
 from autograder.public_checks import PUBLIC_SEED
 from course.pendulum import pendulum_rhs as reference_rhs
 from dyncourse.formative import CheckDataError, CheckFailed, check

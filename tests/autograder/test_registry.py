@@ -177,3 +177,55 @@ def test_a_broken_chapter_module_fails_loudly(monkeypatch, exercises, message):
     monkeypatch.setattr(registry, "exercise_modules", lambda: ["ch00_simulation", "ch99_broken"])
     with pytest.raises(ValueError, match=message):
         registry.all_exercises()
+
+
+# --- one source: the signature is the reference's, the chapter key is shared --------------------------
+
+
+def test_the_signature_is_read_off_the_references_positional_parameters():
+    from autograder.errors import CourseError
+    from autograder.registry import reference_signature
+
+    def settled(theta0, p, *, rtol=1e-11, atol=1e-12):  # keyword-only: the reference's own settings
+        return theta0
+
+    def loose(t, *z):
+        return t
+
+    assert reference_signature("period", settled) == "period(theta0, p)"
+    with pytest.raises(CourseError, match=r"\*z"):
+        reference_signature("loose", loose)
+    # What `dyncourse exercises` shows is that signature, not the reference's keyword-only tolerances.
+    assert get("pendulum_period").signature == "pendulum_period(theta0, p)"
+    rc, stdout, _ = run_cli(["exercises", "--assignment", "00-simulation"])
+    assert rc == 0 and "pendulum_period(theta0, p) " in stdout and "rtol" not in stdout
+
+
+def test_no_declaration_types_a_signature():
+    from pathlib import Path
+
+    from autograder import exercises
+    from autograder.registry import exercise_modules
+
+    folder = Path(exercises.__path__[0])
+    typed = [name for name in exercise_modules() if "signature=" in (folder / f"{name}.py").read_text()]
+    assert not typed, f"these declarations type a signature the reference already gives: {typed}"
+
+
+def test_misconceptions_are_found_by_the_chapter_key_of_the_exercises():
+    import pkgutil
+
+    from autograder import misconceptions
+    from autograder.registry import CHAPTER_MODULE, chapter_modules, exercise_modules
+
+    # Every module of the catalogue is a chapter module (a topic-named one would be silently skipped) ...
+    names = [info.name for info in pkgutil.iter_modules(misconceptions.__path__)]
+    assert names and all(CHAPTER_MODULE.fullmatch(n) for n in names), names
+    assert set(chapter_modules(misconceptions)) <= set(exercise_modules())
+    # ... and holds the mistakes of its own chapter's exercises only.
+    for name in chapter_modules(misconceptions):
+        module = __import__(f"autograder.misconceptions.{name}", fromlist=["_"])
+        found = [v for v in vars(module).values() if isinstance(v, misconceptions.Misconception)]
+        assert found, name
+        chapter = CHAPTER_MODULE.fullmatch(name).group(1)
+        assert {EXERCISES[m.function].assignment[:2] for m in found} == {chapter}, name

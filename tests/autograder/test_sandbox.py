@@ -283,7 +283,7 @@ def test_isolation_level_reports_namespaces_for_root_with_unshare():
 
 
 def test_without_isolation_a_run_is_refused_unless_unsealed_runs_are_allowed(monkeypatch):
-    monkeypatch.setattr(sandbox, "isolation_level", lambda: "none")
+    monkeypatch.setattr(sandbox.isolation, "isolation_level", lambda: "none")
     calls = [_call("double", 2.0)]
     cells = ["def double(x):\n    return 2 * x"]
     with pytest.raises(sandbox.SandboxUnavailable, match="--allow-unsealed"):

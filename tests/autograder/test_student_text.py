@@ -17,7 +17,7 @@ import nbformat
 import pytest
 
 from autograder.authoring import manual_answer, markdown, notebook
-from autograder.grading import _autograded_notebook
+from autograder.grading.autograded import autograded_notebook
 from autograder.student_text import (
     LINK_OPENERS,
     MARKDOWN_CHARS,
@@ -80,7 +80,7 @@ def autograded_answer(answer: str, *extra: str) -> list[str]:
     submitted = nbformat.from_dict(nbformat.reads(nbformat.writes(released), as_version=4))
     submitted.cells[1].source = answer
     submitted.cells.extend(nbformat.v4.new_markdown_cell(e) for e in extra)
-    out = _autograded_notebook(submitted, released, released_layout(released), {})
+    out = autograded_notebook(submitted, released, released_layout(released), {})
     out = nbformat.reads(nbformat.writes(out), as_version=4)
     return [c.source for c in out.cells[1:]]
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from autograder.misconception import Misconception
-from autograder.misconceptions import bowl as catalogue
+from autograder.misconceptions import Misconception
+from autograder.misconceptions import ch01_coordinates as catalogue
 from course.bowl import BOWL, bowl_normal_force, bowl_position, bowl_rhs
 from dyncourse.simulate import simulate
 
@@ -139,8 +139,8 @@ def test_bad_input_names_the_parameter(z, p, name):
 
 
 def test_misconceptions_are_wrong():
-    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)]
-    assert len(found) >= 2 and {m.function for m in found} == {"bowl_rhs"}
+    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception) and m.function == "bowl_rhs"]
+    assert len(found) >= 2
     rng = np.random.default_rng(9)
     for m in found:
         z, p = BOWL.sample(rng)

@@ -7,8 +7,8 @@ import pytest
 import sympy as sp
 
 import course.coordinates as ref
-from autograder.misconception import Misconception
-from autograder.misconceptions import coordinates as catalogue
+from autograder.misconceptions import Misconception
+from autograder.misconceptions import ch01_coordinates as catalogue
 from course.coordinates import (
     cylindrical_acceleration,
     cylindrical_unit_vectors,
@@ -173,7 +173,7 @@ def test_bad_input_names_the_parameter(call, name):
         call()
 
 
-# --- errata: one test per entry of course/errata/coordinates.md -------------------------------------
+# --- errata: one test per entry of course/errata/ch01_coordinates.md --------------------------------
 
 
 def test_errata_zdot_survives_only_de_z_dt_vanishes():
@@ -241,7 +241,7 @@ def _inputs(function, rng):
 
 
 def test_misconceptions_are_wrong():
-    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)]
+    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception) and m.function != "bowl_rhs"]
     assert {m.function for m in found} == {"cylindrical_acceleration", "spherical_acceleration",
                                            "radius_of_curvature", "intrinsic_acceleration"}
     rng = np.random.default_rng(7)

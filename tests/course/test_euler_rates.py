@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from autograder.misconceptions import euler_rates as catalogue
+from autograder.misconceptions import ch02_rotations as catalogue
 from course.euler_rates import (
     ATTITUDE313,
     attitude313_rhs,
@@ -120,7 +120,7 @@ def test_catalogued_misconceptions_are_wrong():
     rng = np.random.default_rng(5)
     refs = {"euler313_rates": euler313_rates, "euler321_rates": euler321_rates,
             "attitude313_rhs": attitude313_rhs}
-    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation")]
+    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation") and v.function in refs]
     assert {m.function for m in found} == set(refs)
     for m in found:
         z, p = ATTITUDE313.sample(rng)

@@ -9,7 +9,7 @@ import sympy as sp
 import sympy.physics.mechanics as me
 from scipy.spatial.transform import Rotation
 
-from autograder.misconceptions import heavy_top as catalogue
+from autograder.misconceptions import ch05_euler_equations as catalogue
 from course.heavy_top import (
     GYROSCOPE_Z0,
     HEAVY_TOP,
@@ -463,7 +463,7 @@ def test_free_body_diagram_of_the_top_puts_the_weight_where_the_equations_do():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from dyncourse.plotting import top_free_body_diagram
+    from dyncourse.diagrams import top_free_body_diagram
 
     theta, lever = math.radians(35.0), 0.8
     ax, geo = top_free_body_diagram(theta=theta, lever=lever)
@@ -491,7 +491,7 @@ def test_free_body_diagram_of_the_top_puts_the_weight_where_the_equations_do():
 def test_catalogued_misconceptions_are_wrong():
     rng = np.random.default_rng(9)
     refs = {"top_rhs": top_rhs, "top_initial_state": top_initial_state, "top_invariants": top_invariants}
-    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation")]
+    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation") and v.function in refs]
     assert {m.function for m in found} == set(refs)
     for m in found:
         z, p = HEAVY_TOP.sample(rng)

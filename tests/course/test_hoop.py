@@ -7,8 +7,8 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 
-from autograder.misconception import Misconception
-from autograder.misconceptions import hoop as catalogue
+from autograder.misconceptions import Misconception
+from autograder.misconceptions import ch04_rotating_frames as catalogue
 from course.hoop import HOOP, hoop_energy, hoop_equilibria, hoop_jacobi, hoop_jacobian, hoop_power, hoop_rhs
 from dyncourse.simulate import simulate
 
@@ -126,8 +126,8 @@ def test_bad_input_names_the_parameter(z, p, name):
 
 
 def test_misconceptions_are_wrong():
-    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)]
-    assert len(found) >= 2 and {m.function for m in found} == {"hoop_rhs"}
+    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception) and m.function == "hoop_rhs"]
+    assert len(found) >= 2
     z = np.array([0.7, 0.4])
     for m in found:
         right, wrong = hoop_rhs(0, z, P), np.asarray(m(0, z.copy(), dict(P)), dtype=float)

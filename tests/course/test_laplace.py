@@ -11,7 +11,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 
-from autograder.misconceptions import laplace as wrong
+from autograder.misconceptions import ch06_laplace_poles as wrong
 from course.laplace import (
     AXIS_TOL,
     damping_from_pole,
@@ -19,6 +19,7 @@ from course.laplace import (
     mck_transfer_function,
     pole_stability,
     poles_and_zeros,
+    step_overshoot,
     transfer_function,
 )
 
@@ -213,6 +214,45 @@ def test_damping_from_pole_reconstructs_the_pole():
     assert damping_from_pole(3j) == (0.0, 3.0)
 
 
+# --- the overshoot of the step response ----------------------------------------------------------------
+
+
+def test_the_step_response_of_a_pole_pair_peaks_where_the_overshoot_formula_says():
+    """sympy: y(t) = 1 - e^(-a t) (cos(w t) + a/w sin(w t)) is the inverse transform of G(s)/s for
+    G = (a^2 + w^2) / ((s + a)^2 + w^2); its slope is proportional to e^(-a t) sin(w t), so its first peak
+    is at t = pi/w, at 1 + e^(-a pi / w)."""
+    t, s, a, w = sp.symbols("t s a omega", positive=True)
+    y = 1 - sp.exp(-a * t) * (sp.cos(w * t) + a / w * sp.sin(w * t))
+    G = (a**2 + w**2) / ((s + a) ** 2 + w**2)
+    assert sp.simplify(sp.laplace_transform(y, t, s, noconds=True) - G / s) == 0
+    assert sp.simplify(sp.diff(y, t) - (a**2 + w**2) / w * sp.exp(-a * t) * sp.sin(w * t)) == 0
+    assert sp.simplify(y.subs(t, sp.pi / w) - 1 - sp.exp(-a * sp.pi / w)) == 0
+    for pole in (-0.7 + 2.5j, -0.7 - 2.5j, -3.0 + 0.4j):
+        assert step_overshoot(pole) == pytest.approx(
+            float((y.subs(t, sp.pi / w) - 1).subs({a: -pole.real, w: abs(pole.imag)})), rel=1e-14)
+
+
+@pytest.mark.parametrize("zeta, wn", [(0.05, 2.0), (0.3, 5.0), (0.7, 0.8), (0.95, 12.0)])
+def test_step_overshoot_matches_the_peak_of_controls_step_response(zeta, wn):
+    pole = complex(-zeta * wn, wn * math.sqrt(1 - zeta**2))
+    G = control.tf([wn**2], [1.0, 2 * zeta * wn, wn**2])
+    t = np.linspace(0.0, 3 * math.pi / pole.imag, 30001)
+    y = np.asarray(control.step_response(G, T=t).outputs, dtype=float)
+    assert step_overshoot(pole) == pytest.approx(y.max() - 1.0, rel=1e-6, abs=1e-12)
+    assert step_overshoot(pole.conjugate()) == step_overshoot(pole)
+    assert step_overshoot(pole) == pytest.approx(math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2)), rel=1e-12)
+
+
+def test_step_overshoot_limits():
+    # A real (double) pole is critically damped: the step response rises without overshoot.
+    t = np.linspace(0.0, 10.0, 2001)
+    y = np.asarray(control.step_response(control.tf([4.0], [1.0, 4.0, 4.0]), T=t).outputs, dtype=float)
+    assert step_overshoot(-2.0) == 0.0 and y.max() <= 1.0 + 1e-12
+    # Towards the imaginary axis the overshoot approaches 100 %, towards the real axis 0.
+    assert step_overshoot(-1e-6 + 1j) == pytest.approx(1.0, abs=1e-5)
+    assert step_overshoot(-1.0 + 1e-3j) < 1e-300
+
+
 # --- bad input -----------------------------------------------------------------------------------------
 
 
@@ -230,6 +270,9 @@ def test_damping_from_pole_reconstructs_the_pole():
         (lambda: pole_stability([complex("nan")]), "poles must be finite"),
         (lambda: damping_from_pole(0.0), "s = 0 has no damping ratio"),
         (lambda: damping_from_pole("pole"), "s must be a complex number"),
+        (lambda: step_overshoot(0.5 + 2j), "not in the open left half-plane"),
+        (lambda: step_overshoot(2j), "not in the open left half-plane"),
+        (lambda: step_overshoot(complex("nan")), "Re\\(s\\) must be finite"),
         (lambda: impulse_response([1, 2, 3], [1, 3], [0, 1]), "improper transfer function"),
         (lambda: impulse_response([1], [1, 3], [-1.0, 0.0]), "t must be finite and non-negative"),
         (lambda: impulse_response([1], [1, 3], [[0.0, 1.0]]), "t must be a number or a 1-D array"),
@@ -240,7 +283,7 @@ def test_bad_input_raises_value_error(call, message):
         call()
 
 
-# --- the guide's section 2.8 (course/errata/laplace.md) -------------------------------------------------
+# --- the guide's section 2.8 (course/errata/ch06_laplace_poles.md) --------------------------------------
 
 
 def fourier_of_weighted(sigma, omega, t_end):
@@ -284,6 +327,8 @@ def test_every_misconception_is_distinguishable():
     s = -1.0 + 2.0j
     for mc in (wrong.damping_sign, wrong.damping_imag_part, wrong.damping_ratio_of_parts):
         assert not np.allclose(mc(s), damping_from_pole(s), rtol=1e-3), mc.name
+    for mc in (wrong.overshoot_natural_frequency, wrong.overshoot_peak_value, wrong.overshoot_percent):
+        assert mc(s) != pytest.approx(step_overshoot(s), rel=1e-3), mc.name
     t = np.linspace(0, 5, 51)
     for mc in (wrong.impulse_is_step, wrong.impulse_ascending):
         assert not np.allclose(mc(NUM, DEN, t), impulse_response(NUM, DEN, t), atol=1e-3), mc.name

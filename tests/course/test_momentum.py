@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from autograder.misconception import Misconception
-from autograder.misconceptions import momentum as catalogue
+from autograder.misconceptions import Misconception
+from autograder.misconceptions import ch03_momentum as catalogue
 from course.momentum import angular_momentum_z, collision_velocities, impulse, perfectly_inelastic
 
 
@@ -106,7 +106,7 @@ def test_bad_input_names_the_parameter(call, name):
         call()
 
 
-# --- errata: one test per entry of course/errata/momentum.md ----------------------------------------
+# --- errata: one test per entry of course/errata/ch03_momentum.md -----------------------------------
 
 
 def test_errata_inelastic_is_not_always_sticking():
@@ -125,9 +125,9 @@ def test_errata_inelastic_is_not_always_sticking():
 
 
 def test_misconceptions_are_wrong():
-    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)]
-    functions = {m.function for m in found}
-    assert functions == {"perfectly_inelastic", "impulse", "angular_momentum_z"}
+    functions = {"perfectly_inelastic", "impulse", "angular_momentum_z"}
+    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception) and m.function in functions]
+    assert {m.function for m in found} == functions
     t = np.array([0.0, 0.3, 0.5, 1.2, 1.3, 2.0])
     F = np.column_stack([np.sin(3 * t) + t**2, np.cos(t)])
     ref_inputs = {

@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 from scipy.special import ellipk
 
-from autograder.misconceptions import pendulum as wrong
+from autograder.misconceptions import ch00_simulation as wrong
 from course.pendulum import (
     PENDULUM,
     pendulum_energy,
@@ -226,7 +226,7 @@ def test_every_misconception_is_distinguishable():
 
 
 def test_the_name_of_the_returned_value_does_not_matter():
-    # Erratum simulation:8: the solver uses whatever the function returns; the output's name is local.
+    # Erratum ch00:8: the solver uses whatever the function returns; the output's name is local.
     def derivatives_function(t, z, p):
         derivatives = [z[1], -p["g"] / p["l"] * math.sin(z[0])]
         return derivatives
@@ -250,7 +250,7 @@ def pendulum(t, Z):
 
 
 def test_a_function_with_its_own_workspace_needs_g_and_l_passed_in():
-    # Erratum pendulum:1: the guide's 6.2 function reads g and l that only the script defines.  A MATLAB
+    # Erratum ch00:9: the guide's 6.2 function reads g and l that only the script defines.  A MATLAB
     # local function has its own workspace; modelled here by defining it where g and l do not exist.
     workspace = {"math": math}
     exec(GUIDE_SCRIPT_FUNCTION, workspace)

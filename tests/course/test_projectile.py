@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from autograder.misconception import Misconception
-from autograder.misconceptions import projectile as catalogue
+from autograder.misconceptions import Misconception
+from autograder.misconceptions import ch03_momentum as catalogue
 from course.projectile import (
     LAUNCH,
     PROJECTILE,
@@ -135,7 +135,7 @@ def test_bad_input_names_the_parameter(call, name):
         call()
 
 
-# --- errata: one test per entry of course/errata/projectile.md --------------------------------------
+# --- errata: one test per entry of course/errata/ch03_momentum.md -----------------------------------
 
 
 def test_errata_drag_must_be_divided_by_mass():
@@ -247,7 +247,8 @@ def test_errata_event_direction_zero_stops_a_ground_launch():
 
 
 def test_misconceptions_are_wrong():
-    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)]
+    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)
+             and m.function in {"projectile_rhs", "hits_ground", "projectile_range"}]
     by_fn = {}
     for m in found:
         by_fn.setdefault(m.function, []).append(m)
@@ -269,24 +270,24 @@ def test_misconceptions_are_wrong():
 
 
 def test_errata_fragments_and_references_resolve():
-    """Every `errata="name:k"` in these chapters' catalogues names an existing entry, and every entry's
-    'Shown by' names a test that exists."""
+    """Every `errata="chNN:k"` in these chapters' catalogues names an existing entry of the chapter's
+    fragment, and every entry's 'Shown by' names a test that exists."""
     import importlib
     import re
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
     entries = {}
-    for name in ("coordinates", "projectile", "momentum", "rotating_frames"):
+    for name in ("ch01_coordinates", "ch03_momentum", "ch04_rotating_frames"):
         text = (root / "course" / "errata" / f"{name}.md").read_text()
         blocks = text.split("### ")[1:]
-        entries[name] = len(blocks)
+        entries[name.split("_")[0]] = len(blocks)
         for block in blocks:
             assert "- Seed:" in block and "- Right:" in block, block[:60]
             (node,) = re.findall(r"- Shown by: `([^`]+)`", block)
             path, test_name = node.split("::")
             assert f"def {test_name}(" in (root / path).read_text(), node
-    for name in ("coordinates", "bowl", "projectile", "momentum", "rotating_frames", "hoop"):
+    for name in ("ch01_coordinates", "ch03_momentum", "ch04_rotating_frames"):
         module = importlib.import_module(f"autograder.misconceptions.{name}")
         for m in vars(module).values():
             if isinstance(m, Misconception) and m.errata:

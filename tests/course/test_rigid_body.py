@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 from scipy.special import ellipj
 
-from autograder.misconceptions import rigid_body as catalogue
+from autograder.misconceptions import ch05_euler_equations as catalogue
 from course.rigid_body import RIGID_BODY, euler_rhs, principal_moments
 from dyncourse.simulate import simulate
 
@@ -164,8 +164,9 @@ def test_euler_rhs_rejects_bad_input():
 
 def test_catalogued_misconceptions_are_wrong():
     rng = np.random.default_rng(10)
-    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation")]
-    assert {m.function for m in found} == {"principal_moments", "euler_rhs"}
+    functions = {"principal_moments", "euler_rhs"}
+    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation") and v.function in functions]
+    assert {m.function for m in found} == functions
     Q = Rotation.random(random_state=rng).as_matrix()
     I = Q @ np.diag([13.0, 10.0, 5.0]) @ Q.T
     w, p = RIGID_BODY.sample(rng)

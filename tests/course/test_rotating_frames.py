@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from autograder.misconception import Misconception
-from autograder.misconceptions import rotating_frames as catalogue
+from autograder.misconceptions import Misconception
+from autograder.misconceptions import ch04_rotating_frames as catalogue
 from course.rotating_frames import (
     absolute_acceleration,
     absolute_angular_acceleration,
@@ -254,7 +254,7 @@ def test_bad_input_names_the_parameter(call, name):
         call()
 
 
-# --- errata: one test per entry of course/errata/rotating_frames.md ---------------------------------
+# --- errata: one test per entry of course/errata/ch04_rotating_frames.md ----------------------------
 
 
 def test_errata_propeller_velocity_uses_first_derivatives():
@@ -277,7 +277,7 @@ def test_errata_propeller_velocity_uses_first_derivatives():
 
 
 def test_misconceptions_are_wrong():
-    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception)]
+    found = [m for m in vars(catalogue).values() if isinstance(m, Misconception) and m.function != "hoop_rhs"]
     reference = {"absolute_velocity": absolute_velocity, "absolute_acceleration": absolute_acceleration,
                  "rotating_table_reaction": rotating_table_reaction,
                  "propeller_tip_velocity": propeller_tip_velocity,

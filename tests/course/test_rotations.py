@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 from scipy.spatial.transform import Rotation
 
-from autograder.misconceptions import rotations as catalogue
+from autograder.misconceptions import ch02_rotations as catalogue
 from course.rotations import R313, R321, rot1, rot2, rot3
 
 RNG_SEED = 2024
@@ -170,7 +170,7 @@ def test_R313_rejects_non_finite_angle():
 def test_catalogued_misconceptions_are_wrong():
     rng = np.random.default_rng(RNG_SEED + 5)
     refs = {"rot1": rot1, "rot2": rot2, "rot3": rot3, "R313": R313, "R321": R321}
-    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation")]
+    found = [v for v in vars(catalogue).values() if hasattr(v, "implementation") and v.function in refs]
     assert {m.function for m in found} == set(refs)
     for m in found:
         args = _angles(rng, 1)[0] if m.function.startswith("R") else (rng.uniform(0.2, 3.0),)

@@ -183,7 +183,7 @@ def test_bad_input_raises_value_error(kwargs, message):
         simulate(rhs, t_span, z0, **args)
 
 
-# --- the guide's claims about ode45 (course/errata/simulation.md) ---------------------------------------
+# --- the guide's claims about ode45 (course/errata/ch00_simulation.md) ----------------------------------
 
 
 def test_solver_integrates_the_derivatives_you_supply():

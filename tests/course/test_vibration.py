@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from autograder.misconceptions import vibration as wrong
+from autograder.misconceptions import ch07_harmonic_response as wrong
 from course.laplace import mck_transfer_function
 from course.vibration import (
     CRITICAL_RTOL,
@@ -252,7 +252,7 @@ def test_bad_input_raises_value_error(call, message):
         call()
 
 
-# --- the guide's section 2.9 (course/errata/vibration.md) -----------------------------------------------
+# --- the guide's section 2.9 (course/errata/ch07_harmonic_response.md) ----------------------------------
 
 
 def seed_two_exponentials(t, x0, v0, m, c, k):
@@ -319,7 +319,7 @@ def test_every_misconception_is_distinguishable():
         zeta = 1.0 if mc is wrong.free_two_exponentials else 0.3
         got = mc(T, 0.7, -1.3, M, c_for(zeta), K)
         assert not np.allclose(got, free_response(T, 0.7, -1.3, M, c_for(zeta), K), atol=1e-4), mc.name
-    assert wrong.free_two_exponentials.errata == "vibration:1"
+    assert wrong.free_two_exponentials.errata == "ch07:1"
     for mc in (wrong.steady_arctan, wrong.steady_no_damping, wrong.steady_static):
         args = (M, 0.8, K, 1.5, 2.6)
         assert not np.allclose(mc(*args), steady_state_amplitude_phase(*args), rtol=1e-3), mc.name
@@ -341,7 +341,7 @@ def _settling_time(zeta, band=0.02, wn=1.0):
 
 
 def test_critical_damping_is_not_the_fastest_to_settle():
-    # Errata vibration:3 -- a slightly underdamped system enters the 2 % band first.
+    # Errata ch07:3 -- a slightly underdamped system enters the 2 % band first.
     t_under, t_crit = _settling_time(0.8), _settling_time(1.0)
     assert t_under < t_crit
     # Hand check at zeta = 1: (1 + t) e^(-t) = 0.02 at t ~ 5.834.

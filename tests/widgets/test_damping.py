@@ -22,7 +22,7 @@ from course.vibration import (
     transmissibility,
 )
 from dyncourse.simulate import simulate
-from dyncourse.widgets._common import Throttle
+from dyncourse.widgets._controls import Throttle
 from dyncourse.widgets.damping_model import CASE_ZETAS, DampingModel, damping_cases, damping_response
 
 CASES = [  # (m, c, k): underdamped, critically damped (c = 2 sqrt(k m) exactly), overdamped, undamped

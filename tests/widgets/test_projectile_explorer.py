@@ -204,3 +204,41 @@ def test_runtime_module_imports_no_instructor_code(name):
         modules = ([a.name for a in node.names] if isinstance(node, ast.Import)
                    else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
         assert not any(mod.split(".")[0] in ("course", "autograder") for mod in modules), (name, modules)
+
+
+def test_axes_hold_the_flights_and_stay_put_for_a_small_step():
+    # The view repaints only the curves while the axes hold still (see projectile.py); the axes must
+    # still show every flight whole, and a small step must not move them.
+    from dyncourse.widgets import projectile_explorer
+
+    w = projectile_explorer()
+    for speed in (45.0, 45.5, 90.0, 20.0, 5.0, 100.0):
+        w.speed.value = speed
+        w.update()
+        flights = [f for f in (w.scene.vacuum, w.scene.drag) if f is not None]
+        x_lo, x_hi = w.ax_path.get_xlim()
+        y_lo, y_hi = w.ax_path.get_ylim()
+        assert x_lo < 0.0 and all(f.range < x_hi < 2.2 * max(g.range for g in flights) + 2.0 for f in flights)
+        assert y_lo < 0.0 and all(f.apex < y_hi for f in flights)
+        shown = w.scene.shown
+        assert shown.flight_time <= w.ax_energy.get_xlim()[1] < 2.0 * shown.flight_time + 1e-3
+        assert float(np.max(shown.total)) < w.ax_energy.get_ylim()[1]
+    w.speed.value = 45.0
+    w.update()
+    before = (w.ax_path.get_xlim(), w.ax_path.get_ylim(), w.ax_energy.get_xlim(), w.ax_energy.get_ylim())
+    w.speed.value = 45.5
+    w.update()
+    assert (w.ax_path.get_xlim(), w.ax_path.get_ylim(), w.ax_energy.get_xlim(), w.ax_energy.get_ylim()) == before
+
+
+@pytest.mark.parametrize("x", [1e-9, 0.7, 1.0, 1.05, 2.6, 9.99, 10.0, 47.3, 1234.5])
+def test_axis_ends_round_up_to_a_few_round_values(x):
+    from dyncourse.widgets.projectile import _keep_or_grow, _round_up
+
+    r = _round_up(x)
+    mantissa = r / 10.0 ** math.floor(math.log10(r) + 1e-12)
+    assert x <= r < 1.25 * x + 1e-15
+    assert any(math.isclose(mantissa, m) for m in (1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8))
+    assert _keep_or_grow(r, x) == r  # holds what it needs: kept
+    assert _keep_or_grow(r, 0.4 * x) == _round_up(0.4 * x)  # more than twice what it needs: shrinks
+    assert _keep_or_grow(r, 1.3 * r) == _round_up(1.3 * r)  # outgrown: grows

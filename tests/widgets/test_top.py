@@ -308,3 +308,23 @@ def test_a_pass_near_the_vertical_that_a_solver_step_jumps_over_still_stops_the_
     assert 0.3 < entry < 0.4
     assert tr.message.startswith(f"stopped at t = {entry:.3g} s")
     assert tr.t[-1] <= entry < tr.t[-1] + 0.01
+
+
+def test_a_new_run_shows_its_first_half_second_first_and_that_part_is_the_run_itself():
+    from dyncourse.widgets import top_animator
+    from dyncourse.widgets.top import PREVIEW_S
+
+    w = top_animator()
+    shown = []
+    show = w.canvas.show
+    w.canvas.show = lambda tr, ghost=None, label="": (shown.append((tr, label)), show(tr, ghost, label))
+    w.set(tilt=40.0, duration=4.0)
+    assert len(shown) == 2
+    (head, head_label), (full, _) = shown
+    assert full is w.trajectory and full.t[-1] == pytest.approx(4.0)
+    assert head.t[-1] == pytest.approx(PREVIEW_S) and "integrating" in head_label
+    # The preview is the start of the same motion: the full run's axis at the preview's times.
+    k = np.searchsorted(full.t, head.t[-1]) + 1
+    for i in range(3):
+        assert np.interp(head.t, full.t[:k], full.axis[:k, i]) == pytest.approx(head.axis[:, i], abs=2e-3)
+    assert "integrating" not in w.canvas.label

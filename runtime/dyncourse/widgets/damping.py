@@ -23,7 +23,8 @@ import numpy as np
 
 from dyncourse.systems import MCK
 
-from ._common import MessageLine, Throttle, flow_row, labelled_slider, slider_for
+from ..numbers import format_number
+from ._controls import MessageLine, Throttle, flow_row, labelled_slider, slider_for
 from .damping_model import CASE_ZETAS, DampingModel
 from .s_plane import SPlane, nice_radius
 
@@ -313,18 +314,13 @@ class DampingExplorer(W.VBox):
 
     @staticmethod
     def _readout_html(r) -> str:
-        def root(s: complex) -> str:
-            if abs(s.imag) <= 1e-6 * abs(s):  # a double real root comes out split by rounding
-                return f"{s.real:.3g}"
-            return f"{s.real:.3g} {'+' if s.imag >= 0 else '−'} {abs(s.imag):.3g}i"
-
         wd = f"{r.omega_d:.3g} rad/s" if math.isfinite(r.omega_d) else "none (no oscillation)"
         amp = "unbounded (resonance)" if not math.isfinite(r.amplitude) else f"{r.amplitude:.3g} m"
         peak = f"{r.peak_frequency:.3g} rad/s" if r.peak_frequency is not None else "at ω = 0 (ζ ≥ 0.707)"
         rows = [
             ("natural frequency ω<sub>n</sub>", f"{r.omega_n:.3g} rad/s"),
             ("damped frequency ω<sub>d</sub>", wd),
-            ("roots", ", ".join(root(s) for s in r.roots) + " 1/s"),
+            ("roots", ", ".join(format_number(complex(s), 3, style="math") for s in r.roots) + " 1/s"),
             ("c, k", f"{r.c:.3g} N s/m, {r.k:.3g} N/m"),
             ("steady amplitude X", amp),
             ("phase lag φ", f"{math.degrees(r.phase):.1f}°"),

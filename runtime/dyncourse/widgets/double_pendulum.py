@@ -21,8 +21,8 @@ import bqplot as bq
 import ipywidgets as ipw
 import numpy as np
 
-from ._common import MessageLine, Throttle, flow_row
-from ._view_tools import fmt
+from ._controls import MessageLine, Throttle, flow_row
+from ._drawing import fmt
 from .double_pendulum_model import DoublePendulumRun, separation, simulate_double_pendulum
 
 __all__ = ["DoublePendulumAnimator", "double_pendulum_animator"]

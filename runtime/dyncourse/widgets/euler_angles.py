@@ -8,7 +8,9 @@ the sequence is at or near gimbal lock (``sin(theta) = 0`` for 3-1-3, ``cos(thet
 
 View technology: **ipympl** with Matplotlib's 3-D axes: the frames are 3-D and can be turned with the
 mouse; bqplot has no 3-D marks.  The axis lines, labels and box are made once and moved with
-``set_data_3d``/``set_position_3d``; the canvas repaints lazily and slider streams are throttled.
+``set_data_3d``/``set_position_3d``, and a slider step repaints only them and the title over a saved
+copy of the panes and ticks (:class:`dyncourse.widgets._drawing.Blitter`), which are drawn again
+only when the view is turned.  Slider streams are throttled.
 The matrices come from :mod:`dyncourse.widgets.euler_angles_model`.
 """
 
@@ -19,8 +21,8 @@ import math
 import ipywidgets as ipw
 import numpy as np
 
-from ._common import MessageLine, Throttle, flow_row
-from ._view_tools import ipympl_figure, readout_table
+from ._controls import MessageLine, Throttle, flow_row
+from ._drawing import Blitter, ipympl_figure, readout_table
 from .euler_angles_model import SEQUENCES, EulerFrames, euler_frames
 
 __all__ = ["EulerAngleExplorer", "euler_angle_explorer"]
@@ -95,6 +97,9 @@ class EulerAngleExplorer(ipw.VBox):
             self._axis_labels.append(labels)
         (self._box,) = ax.plot([], [], [], color="0.3", lw=0.9)
         self._title = ax.set_title("", fontsize=10)
+        # Everything that moves; the panes and ticks are copied back (see Blitter).
+        self._blit = Blitter(fig, [*(a for lines in self._axis_lines for a in lines),
+                                   *(t for labels in self._axis_labels for t in labels), self._box, self._title])
 
         self.frames: EulerFrames | None = None
         self._redraw = Throttle(self._draw, interval=0.08)
@@ -142,7 +147,7 @@ class EulerAngleExplorer(ipw.VBox):
         formula = " ".join(f"rot{a}({n})" for a, n in reversed(list(zip(SEQUENCES[seq]["axes"], names,
                                                                            strict=True))))
         self._title.set_text(f"{seq}: C = {formula}")
-        self.figure.canvas.draw_idle()
+        self._blit.update()
 
         C = frames.matrix
         rows = [[f"<b>b{i + 1}</b>"] + [f"{C[i, j]:+.4f}".replace("-", "&minus;") for j in range(3)]

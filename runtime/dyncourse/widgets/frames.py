@@ -9,8 +9,10 @@ are the particle's at that point.
 
 View technology: **ipympl** with Matplotlib's 3-D axes: the helix, the parabola in its vertical plane
 and the spherical basis need 3-D, which bqplot does not draw.  Every line is created once and moved
-with ``set_data_3d``; the canvas repaints lazily and slider streams are throttled.  The numbers come
-from :mod:`dyncourse.widgets.frames_model`.
+with ``set_data_3d``, and a slider step repaints only the point, the arrows, their labels and the title
+over a saved copy of the rest (:class:`dyncourse.widgets._drawing.Blitter`): the panes, ticks and
+legend, most of a full render, are drawn again only for a new path or when the view is turned.  Slider
+streams are throttled.  The numbers come from :mod:`dyncourse.widgets.frames_model`.
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ from __future__ import annotations
 import ipywidgets as ipw
 import numpy as np
 
-from ._common import MessageLine, Throttle, flow_row
-from ._view_tools import fmt, ipympl_figure, readout_table
+from ._controls import MessageLine, Throttle, flow_row
+from ._drawing import Blitter, fmt, ipympl_figure, readout_table
 from .frames_model import BASES, PATHS, FrameSnapshot, frame_snapshot
 
 __all__ = ["FrameExplorer", "frame_explorer"]
@@ -81,6 +83,10 @@ class FrameExplorer(ipw.VBox):
                                    label="a")
         ax.legend(loc="upper left", fontsize=8)
         self._title = ax.set_title("", fontsize=10)
+        # A slider step moves only these; the path, panes, ticks and legend are copied back (see Blitter).
+        self._blit = Blitter(fig, [self._point, *self._units, *self._unit_labels, *self._parts,
+                                   self._v_arrow, self._a_arrow, self._title])
+        self._background_stale = False
 
         self.snapshot: FrameSnapshot | None = None
         self._v_scale = self._a_scale = 1.0
@@ -120,6 +126,7 @@ class FrameExplorer(ipw.VBox):
         with self.position.hold_trait_notifications():
             self.position.max = round(length, 2)
             self.position.value = round(frac * self.position.max, 2)
+        self._background_stale = True  # the path and the limits are in the copied background
         self._rescale_and_draw()
 
     def _rescale_and_draw(self) -> None:
@@ -158,7 +165,11 @@ class FrameExplorer(ipw.VBox):
         self._v_arrow.set_data_3d(*np.column_stack([p, p + self._v_scale * snap.velocity]))
         self._a_arrow.set_data_3d(*np.column_stack([p, p + self._a_scale * snap.acceleration]))
         self._title.set_text(f"{PATHS[snap.path].description}\ns = {snap.s:.2f} m")
-        self.figure.canvas.draw_idle()
+        if self._background_stale:
+            self._background_stale = False
+            self._blit.redraw(now=True)
+        else:
+            self._blit.update()
 
         rows = []
         for i, n in enumerate(names):

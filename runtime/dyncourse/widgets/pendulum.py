@@ -27,8 +27,8 @@ from matplotlib.ticker import MaxNLocator
 
 from dyncourse.systems import PENDULUM
 
-from ._common import MessageLine, Throttle, flow_row
-from ._view_tools import fmt, readout_table
+from ._controls import MessageLine, Throttle, flow_row
+from ._drawing import fmt, readout_table
 from .pendulum_model import METHODS, PendulumRun, separatrix, simulate_pendulum
 
 __all__ = ["PendulumExplorer", "pendulum_explorer"]

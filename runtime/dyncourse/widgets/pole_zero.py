@@ -29,7 +29,8 @@ import bqplot as bq
 import ipywidgets as W
 import numpy as np
 
-from ._common import MessageLine, Throttle, flow_row
+from ..numbers import format_number
+from ._controls import MessageLine, Throttle, flow_row
 from .pole_zero_model import DEFAULT_DEN, DEFAULT_NUM, PoleZeroModel
 from .s_plane import SPlane, nice_radius
 
@@ -41,10 +42,9 @@ MODES = ("drag", "add pole", "add zero", "remove")
 _STABILITY_COLOURS = {"stable": "#2e7d32", "marginally stable": "#8a5300", "unstable": "#a01010"}
 
 
-def _fmt_complex(s: complex, pair: bool) -> str:
-    if pair:
-        return f"{s.real:.3g} ± {abs(s.imag):.3g}i"
-    return f"{s.real:.3g}"
+def _entry(e) -> str:
+    """A pole or zero of the readout (a conjugate pair as one entry, ``-1 ± 2i``)."""
+    return format_number(complex(e.value), 3, style="math", pair=e.pair)
 
 
 def _parse_coefficients(text: str) -> list[float]:
@@ -317,12 +317,12 @@ class PoleZeroPlotter(W.VBox):
         damping = iter(r.pole_damping)  # (pole, zeta, omega_n) for every pole entry but s = 0
         for e in self.model.poles:
             if abs(e.value) == 0.0:
-                rows.append(f"<li>pole {_fmt_complex(e.value, e.pair)}: integrator (ω<sub>n</sub> = 0)</li>")
+                rows.append(f"<li>pole {_entry(e)}: integrator (ω<sub>n</sub> = 0)</li>")
                 continue
             _, zeta, wn = next(damping)
-            rows.append(f"<li>pole {_fmt_complex(e.value, e.pair)}: ζ = {zeta:.3g}, "
+            rows.append(f"<li>pole {_entry(e)}: ζ = {zeta:.3g}, "
                         f"ω<sub>n</sub> = {wn:.3g} rad/s</li>")
-        zeros = ", ".join(_fmt_complex(e.value, e.pair) for e in self.model.zeros) or "none"
+        zeros = ", ".join(_entry(e) for e in self.model.zeros) or "none"
         notes = "".join(f"<li><i>{html.escape(n)}</i></li>" for n in r.notes)
         return (f'<b style="color:{colour}" class="dyncourse-pz-stability">{r.stability}</b> '
                 f"({self.model.n_poles} poles, {self.model.n_zeros} zeros, gain K = {r.gain:.4g})"

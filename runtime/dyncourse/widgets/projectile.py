@@ -7,8 +7,11 @@ energy.  The guide's baseball (0.145 kg, Cd 0.3, 45 m/s at 35 degrees from 1 m) 
 
 View technology: **ipympl**.  Nothing here animates; each control change redraws two static plots,
 and Matplotlib gives the same look (legends, labels with units) as the chapter's own figures.  The
-lines are created once and updated with ``set_data``; the canvas repaints lazily (``draw_idle``) and
-slider streams are throttled.  The numbers come from :mod:`dyncourse.widgets.projectile_model`.
+lines are created once and updated with ``set_data``, and a slider step repaints only them over a saved
+copy of the axes and ticks (:class:`dyncourse.widgets._drawing.Blitter`), the legends on top.  The axis limits
+move in round steps and only when the curves outgrow them or shrink to less than half of them, so
+most steps keep the background; the others render the whole figure at once.  Slider streams are
+throttled.  The numbers come from :mod:`dyncourse.widgets.projectile_model`.
 """
 
 from __future__ import annotations
@@ -20,11 +23,27 @@ import numpy as np
 
 from dyncourse.systems import PROJECTILE
 
-from ._common import MessageLine, Throttle, flow_row
-from ._view_tools import fmt, ipympl_figure, readout_table
+from ._controls import MessageLine, Throttle, flow_row
+from ._drawing import Blitter, fmt, ipympl_figure, readout_table
 from .projectile_model import ProjectileScene, projectile_scene
 
 __all__ = ["ProjectileExplorer", "projectile_explorer"]
+
+_ROUND_STEPS = (1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
+
+
+def _round_up(x: float) -> float:
+    """The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten that is >= ``x`` > 0."""
+    decade = 10.0 ** math.floor(math.log10(x))
+    return next(m * decade for m in _ROUND_STEPS if m * decade >= x * (1.0 - 1e-12))
+
+
+def _keep_or_grow(current: float | None, needed: float) -> float:
+    """An axis end for data reaching ``needed`` > 0: ``current`` while it holds the data and is less than
+    twice what it needs, else ``needed`` rounded up (so small slider steps do not move the axes)."""
+    if current is not None and needed <= current < 2.0 * needed:
+        return current
+    return _round_up(needed)
 
 
 class ProjectileExplorer(ipw.VBox):
@@ -63,7 +82,7 @@ class ProjectileExplorer(ipw.VBox):
         (self._landings,) = ax.plot([], [], "v", color="C3", ms=7, label="landing")
         ax.axhline(0.0, color="0.2", lw=0.8)
         ax.set(xlabel="x (m)", ylabel="y (m)", title="trajectory")
-        ax.legend(loc="upper right", fontsize=8)
+        path_legend = ax.legend(loc="upper right", fontsize=8)
         ax.grid(alpha=0.3)
         ax = self.ax_energy
         (self._ke,) = ax.plot([], [], color="C1", label="kinetic")
@@ -72,8 +91,13 @@ class ProjectileExplorer(ipw.VBox):
         (self._w,) = ax.plot([], [], color="C3", label="dissipated by drag")
         (self._balance,) = ax.plot([], [], ":", color="k", label="total + dissipated")
         ax.set(xlabel="t (s)", ylabel="energy (J)", title="energy")
-        ax.legend(loc="best", fontsize=8)
+        energy_legend = ax.legend(loc="best", fontsize=8)
         ax.grid(alpha=0.3)
+        # A slider step moves only the curves; the axes and ticks are copied back (see Blitter).  The
+        # legends are painted with the curves, after them (higher zorder), so that they stay on top.
+        self._blit = Blitter(fig, [self._vac_line, self._drag_line, self._landings, self._ke, self._pe,
+                                   self._te, self._w, self._balance, path_legend, energy_legend])
+        self._ends: dict[str, float | None] = {"x": None, "y": None, "t": None, "e": None}
 
         self.scene: ProjectileScene | None = None
         self._recompute = Throttle(self._fly, interval=0.1)
@@ -108,8 +132,10 @@ class ProjectileExplorer(ipw.VBox):
         self._landings.set_data([f.range for f in lands], [0.0] * len(lands))
         x_max = max([f.range for f in lands] + [1.0])
         y_max = max([f.apex for f in lands] + [scene.y0, 1.0])
-        self.ax_path.set_xlim(-0.03 * x_max, 1.05 * x_max)
-        self.ax_path.set_ylim(-0.05 * y_max, 1.12 * y_max)
+        ends = dict(self._ends)
+        ends["x"] = _keep_or_grow(ends["x"], 1.05 * x_max)
+        ends["y"] = _keep_or_grow(ends["y"], 1.12 * y_max)
+        title = self.ax_energy.get_title()
 
         shown = scene.shown
         if shown is not None:
@@ -119,13 +145,23 @@ class ProjectileExplorer(ipw.VBox):
             self._w.set_data(shown.t, shown.dissipated)
             self._balance.set_data(shown.t, shown.total + shown.dissipated)
             e0 = float(shown.total[0])
-            self.ax_energy.set_xlim(0.0, max(shown.flight_time, 1e-3))
-            self.ax_energy.set_ylim(-0.04 * max(e0, 1e-9), 1.12 * max(e0, 1e-9))
-            self.ax_energy.set_title("energy, " + ("with drag" if shown.drag else "no drag"))
+            ends["t"] = _keep_or_grow(ends["t"], max(shown.flight_time, 1e-3))
+            ends["e"] = _keep_or_grow(ends["e"], 1.12 * max(e0, 1e-9))
+            title = "energy, " + ("with drag" if shown.drag else "no drag")
         else:
             for line in (self._ke, self._pe, self._te, self._w, self._balance):
                 line.set_data(empty, empty)
-        self.figure.canvas.draw_idle()
+        if ends != self._ends or title != self.ax_energy.get_title():  # the background changes
+            self._ends = ends
+            self.ax_path.set_xlim(-0.03 * ends["x"], ends["x"])
+            self.ax_path.set_ylim(-0.05 / 1.12 * ends["y"], ends["y"])
+            if ends["t"] is not None:
+                self.ax_energy.set_xlim(0.0, ends["t"])
+                self.ax_energy.set_ylim(-0.04 / 1.12 * ends["e"], ends["e"])
+            self.ax_energy.set_title(title)
+            self._blit.redraw(now=True)
+        else:
+            self._blit.update()
 
         rows = []
         for label, f in (("with drag", drg), ("no drag", vac)):

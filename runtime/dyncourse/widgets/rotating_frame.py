@@ -15,7 +15,7 @@ Two scenes, switched with the buttons at the top:
 View technology: **ipympl**.  The hoop needs a 3-D view (bqplot has none) and one technology for both
 scenes keeps the widget light; the arrows are quivers and 3-D lines made once and moved in place,
 slider streams are throttled, and a slider step repaints only the moving artists over a saved copy of
-the rest (:class:`dyncourse.widgets._view_tools.Blitter`): the text of ticks, titles and legends, most of a full
+the rest (:class:`dyncourse.widgets._drawing.Blitter`): the text of ticks, titles and legends, most of a full
 render, is drawn again only when the track or hoop radius changes the background.  The numbers come from
 :mod:`dyncourse.widgets.rotating_frame_model`.
 """
@@ -30,8 +30,8 @@ from matplotlib.patches import Circle
 
 from dyncourse.systems import HOOP
 
-from ._common import MessageLine, Throttle, flow_row
-from ._view_tools import Blitter, fmt, ipympl_figure, readout_table
+from ._controls import MessageLine, Throttle, flow_row
+from ._drawing import Blitter, fmt, ipympl_figure, readout_table
 from .rotating_frame_model import (
     PART_NAMES,
     HoopSnapshot,
@@ -224,7 +224,7 @@ class RotatingFrameExplorer(ipw.VBox):
         self._table_caption.set_text(f"arrow scale: the longest is {longest:.3g} m/s²")
         if r != self._table_drawn_r:  # the track and the disk are part of the copied background
             self._table_drawn_r = r
-            self._table_blit.redraw()
+            self._table_blit.redraw(now=True)
         else:
             self._table_blit.update()
 
@@ -286,8 +286,8 @@ class RotatingFrameExplorer(ipw.VBox):
         self.eq_ax.set_xlim(0.0, Om_max)
         if (R, Om_max) != self._hoop_drawn:  # the hoop, the axes and the curves are in the backgrounds
             self._hoop_drawn = (R, Om_max)
-            self._hoop_blit.redraw()
-            self._eq_blit.redraw()
+            self._hoop_blit.redraw(now=True)
+            self._eq_blit.redraw(now=True)
         else:
             self._hoop_blit.update()
             self._eq_blit.update()

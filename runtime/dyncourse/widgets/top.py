@@ -6,7 +6,9 @@ sends it (float32, about 40 bytes a frame) in one message; the browser then play
 ``requestAnimationFrame``, in real time or slower, drawing the top, the trace and the angle plots with
 a cursor.  The frame index is a synced trait (scrub from Python or with the range input) and the
 drawing rate comes back in the ``fps`` trait.  bqplot or ipympl would need a kernel round trip per
-frame.  Sliders use ``continuous_update=False``: each release runs one simulation.
+frame.  Sliders use ``continuous_update=False``: each release runs one simulation.  A run of several
+seconds takes the kernel a good fraction of a second, so its first half second is integrated and sent
+first (the new start and the beginning of its trace, drawn at once) and the whole run follows it.
 
 It replays a student's own ``top_rhs`` too (``top_animator(rhs=my_top_rhs)`` or ``.replay(my_top_rhs)``):
 their run is drawn over the reference's axis path (grey), with how far their axis strays and how well
@@ -24,12 +26,13 @@ import ipywidgets as W
 import numpy as np
 import traitlets
 
-from ._common import MessageLine, Throttle, flow_row, labelled_slider
+from ._controls import MessageLine, Throttle, flow_row, labelled_slider
 from .top_model import PRESETS, axis_deviation, preset, top_trajectory
 
 __all__ = ["TopAnimator", "TopCanvas", "top_animator"]
 
 _STATIC = Path(__file__).parent / "static"
+PREVIEW_S = 0.5  # [s] of a new run shown while the rest of it is integrated
 
 
 class TopCanvas(anywidget.AnyWidget):
@@ -188,6 +191,8 @@ class TopAnimator(W.VBox):
         s = {name: sl.value for name, sl in self.sliders.items()}
         self.message.show("integrating the run ...", level="info")  # reaches the page before the result
         kwargs = dict(duration=s["duration"], params=self.params)
+        if self.rhs is None and s["duration"] > 2.0 * PREVIEW_S:
+            self._preview(s)
         try:
             self.reference = top_trajectory(s["spin"], s["precession"], math.radians(s["tilt"]), **kwargs)
         except ValueError as exc:
@@ -207,6 +212,15 @@ class TopAnimator(W.VBox):
         msg = tr.message or self.reference.message
         self.message.show(msg, level="warning")
         return msg
+
+    def _preview(self, s: dict) -> None:
+        """Send the first :data:`PREVIEW_S` seconds of the reference run from the sliders' start."""
+        try:
+            head = top_trajectory(s["spin"], s["precession"], math.radians(s["tilt"]), duration=PREVIEW_S,
+                                  params=self.params)
+        except ValueError:
+            return  # the whole run refuses it and says why
+        self.canvas.show(head, label=f"the first {PREVIEW_S:g} s; integrating the rest ...")
 
     def _readout_html(self) -> str:
         ref, tr = self.reference, self.trajectory
