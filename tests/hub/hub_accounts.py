@@ -36,12 +36,17 @@ def why_skip() -> str | None:
 
 
 def closed_folders() -> list[Path]:
-    """The folders above the environments' interpreters that other users may not enter (a pyenv under /root)."""
+    """The folders above the environments and their interpreters that other users may not enter.
+
+    Both the environments' own paths (a checkout cloned into a ``mktemp -d`` folder, mode 0700) and the
+    interpreter they link to (a pyenv build under ``/root``).
+    """
     out = []
     for python in (sys.executable, STUDENT_PYTHON):
-        for folder in Path(os.path.realpath(python)).parents:
-            if not os.stat(folder).st_mode & 0o001 and folder not in out:
-                out.append(folder)
+        for path in (Path(os.path.abspath(python)), Path(os.path.realpath(python))):
+            for folder in path.parents:
+                if not os.stat(folder).st_mode & 0o001 and folder not in out:
+                    out.append(folder)
     return out
 
 
@@ -76,6 +81,7 @@ def remove_test_accounts() -> list[str]:
         for folder in closed_folders():
             for uid in uids:
                 subprocess.run(["setfacl", "-x", f"u:{uid}", str(folder)], capture_output=True)
+            _drop_empty_acl(folder)
     procs = [proc for proc in psutil.process_iter(["uids"]) if proc.info["uids"] and proc.info["uids"].real in uids]
     for proc in procs:
         proc.terminate()
@@ -86,3 +92,19 @@ def remove_test_accounts() -> list[str]:
     for p in ours:
         subprocess.run(["userdel", "--remove", "--force", p.pw_name], capture_output=True)
     return [p.pw_name for p in ours]
+
+
+def _drop_empty_acl(folder: Path) -> None:
+    """Take off the mask entry that adding and removing named entries leaves, when no named entry is left.
+
+    Then the folder's ACL is its mode bits again, as before the test; a folder with entries of its own
+    (someone else's) is left as it is.
+    """
+    listing = subprocess.run(["getfacl", "-c", "-p", str(folder)], capture_output=True, text=True)
+    if listing.returncode != 0:
+        return
+    entries = [line for line in listing.stdout.splitlines() if line and not line.startswith("#")]
+    named = [e for e in entries if e.split(":")[0] in ("user", "group") and e.split(":")[1]]
+    if not named and any(e.startswith("mask:") for e in entries) and not any(e.startswith("default:") for e in entries):
+        subprocess.run(["setfacl", "-b", str(folder)], capture_output=True)
+
