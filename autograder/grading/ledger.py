@@ -147,11 +147,12 @@ def merge_rows(recorded: list[dict], unrecorded: list[dict]) -> list[dict]:
 
 
 def commit_result(res: dict, assignment: str, out: Path, db: str, seed: int, ledger_dir: Path,
-            submissions: Path, gb=None, use_gradebook: bool = True, late=None) -> None:
+                  submissions: Path, gb=None, use_gradebook: bool = True) -> None:
     """Record one submission: its files in ``submitted/`` and ``autograded/``, the gradebook, the ledger.
 
     ``use_gradebook=False`` records the ledger entry only (a refused folder, or a gradebook that
-    refused the submission).  ``late`` is :func:`late_penalties`' preprocessor (``None``: no penalty).
+    refused the submission).  Late penalties are set once for the whole run, after it
+    (:func:`apply_late_penalties`), from the timestamp recorded here.
     """
 
     student = res["student"]
@@ -180,7 +181,6 @@ def commit_result(res: dict, assignment: str, out: Path, db: str, seed: int, led
                     score, manual = res["grades"].get(f"{nb.name}/{grade.name}", [0.0, False])
                     grade.auto_score = score
                     grade.needs_manual_grade = bool(manual) or grade.manual_score is not None
-            _assign_late_penalties(gb, submission, late)
             gb.db.commit()
     atomic_write(ledger_dir / f"{student}.json", json.dumps(
         {"version": LEDGER_VERSION, "digest": res["digest"], "seed": seed, "rows": res["rows"],

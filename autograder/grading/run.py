@@ -145,7 +145,7 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
             if use_gradebook and gradebook is None:  # one connection for the run; one transaction per submission
                 gradebook = open_gradebook(db)
             commit_result(res, assignment, out, db, seed, ledger_dir, submissions,
-                    gb=gradebook if use_gradebook else None, use_gradebook=use_gradebook, late=late)
+                          gb=gradebook if use_gradebook else None, use_gradebook=use_gradebook)
 
         def commit(res: dict, task: dict) -> None:
             nonlocal gradebook
@@ -189,9 +189,9 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
             if gradebook is not None:
                 gradebook.close()
 
-        try:  # the due date as it is now, for resumed submissions too
+        try:  # once for the run, with the due date as it is now: resumed submissions too
             apply_late_penalties(db, assignment, late)
-        except Exception as exc:  # noqa: BLE001 - each one graded now has its penalty; grades.csv must still be written
+        except Exception as exc:  # noqa: BLE001 - grades.csv must still be written
             warnings.warn(f"the late penalties of {assignment} were not brought up to date ({type(exc).__name__}: "
                           f"{str(exc)[:200]}); run `dyncourse grade` again", stacklevel=1)
         everything = merge_rows(ledger_rows(out), unrecorded)
