@@ -33,15 +33,20 @@ demo: $(STAMP)
 test: $(STAMP) $(STUDENT_STAMP)
 	bash scripts/ensure-chromium.sh
 	bash scripts/ensure-hub.sh $(VENV) $(STUDENT_VENV)
+	bash scripts/ensure-postgres.sh
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -n 2  # the two cores: about 12 minutes instead of 20
 
 lab: $(STAMP) $(STUDENT_STAMP)
 	$(BIN)/dyncourse lab --student-env $(STUDENT_VENV)
 
-hub: $(STAMP) $(STUDENT_STAMP)
-	bash scripts/ensure-hub.sh $(VENV) $(STUDENT_VENV)
-	$(BIN)/dyncourse hub start --student-env $(STUDENT_VENV) $(if $(INSTRUCTOR),--instructor $(INSTRUCTOR))  # as root
+# A class on this server, as root: its environments in $(HUB_PREFIX), made from the system's Python (which
+# every account can run), the instructor side and the course closed to students (scripts/hub-envs.sh).
+HUB_PREFIX ?= /opt/dyncourse
+hub:
+	bash scripts/hub-envs.sh $(HUB_PREFIX)
+	bash scripts/ensure-hub.sh $(HUB_PREFIX)/instructor $(HUB_PREFIX)/student
+	$(HUB_PREFIX)/instructor/bin/dyncourse hub start --course $(HUB_PREFIX)/course --student-env $(HUB_PREFIX)/student $(if $(INSTRUCTOR),--instructor $(INSTRUCTOR))
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -14,6 +14,11 @@ from pathlib import Path
 __all__ = ["main"]
 
 
+_DB_HELP = ("the gradebook's SQLAlchemy URL, e.g. postgresql+psycopg://grader@HOST/DB for one several graders share "
+            "(password in ~/.pgpass or $PGPASSWORD, not here: `ps` shows the command line); default: "
+            "$DYNCOURSE_DB_URL, else the one OUT was graded into, else SQLite in OUT (OUT/gradebook.db)")
+
+
 def _course_root(args) -> Path:
     from .nbgrader_course import COURSE_ROOT
 
@@ -62,6 +67,7 @@ def _progress(done, total, student, text):
 
 def _cmd_grade(args) -> int:
     from .grading import GraderBusy, grade_assignment
+    from .grading.dask_pool import ClusterUnavailable
     from .sandbox import SandboxUnavailable, isolation_level, unsealed_warning
     from .table import grade_table
 
@@ -85,13 +91,16 @@ def _cmd_grade(args) -> int:
         report = grade_assignment(args.assignment, Path(args.submissions), Path(args.out), workers=args.workers,
                                   source_root=_course_root(args), db_url=args.db, feedback=not args.no_feedback,
                                   wait=args.wait, limits=limits, progress=None if args.quiet else _progress,
-                                  allow_unsealed=args.allow_unsealed)
+                                  allow_unsealed=args.allow_unsealed, scheduler=args.scheduler)
     except GraderBusy as exc:
         print(f"dyncourse grade: {exc}", file=sys.stderr)
         return 3
     except SandboxUnavailable as exc:
         print(f"dyncourse grade: {exc}", file=sys.stderr)
         return 4
+    except ClusterUnavailable as exc:
+        print(f"dyncourse grade: {exc}", file=sys.stderr)
+        return 5
     print(grade_table(report.rows))
     print("\n" + report.summary())
     return 1 if report.not_graded else 0  # some submissions are still to be graded: not a finished run
@@ -99,7 +108,7 @@ def _cmd_grade(args) -> int:
 
 def _cmd_feedback(args) -> int:
     from .grading.feedback import FEEDBACK_SECONDS, write_feedback
-    from .nbgrader_course import db_url_for
+    from .nbgrader_course import gradebook_url
     from .safe_text import clean_line, printable_name
 
     out = Path(args.out).resolve()
@@ -107,7 +116,7 @@ def _cmd_feedback(args) -> int:
     if students is None:
         folder = out / "autograded"
         students = sorted(p.name for p in folder.iterdir() if (p / args.assignment).is_dir()) if folder.is_dir() else []
-    results = write_feedback(out, args.assignment, students, args.db or db_url_for(out),
+    results = write_feedback(out, args.assignment, students, gradebook_url(out, args.db),
                              args.workers or os.cpu_count() or 1, seconds_per_notebook=args.timeout or FEEDBACK_SECONDS)
     for student, ok, error in results:
         print(f"{printable_name(student)}: "
@@ -174,7 +183,7 @@ def _cmd_lab(args) -> int:
 def _cmd_demo(args) -> int:
     from .demo import run_demo
 
-    return run_demo(Path(args.out), workers=args.workers)
+    return run_demo(Path(args.out), workers=args.workers, db_url=args.db)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -208,7 +217,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--submissions", required=True, metavar="DIR")
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--workers", type=int, default=None, metavar="N", help="parallel workers (default: one per core)")
-    p.add_argument("--db", default=None, metavar="URL", help="gradebook SQLAlchemy URL (default: SQLite in OUT)")
+    p.add_argument("--db", default=None, metavar="URL", help=_DB_HELP)
     p.add_argument("--no-feedback", action="store_true", help="skip the feedback HTML")
     p.add_argument("--wait", action="store_true", help="wait for another grader on OUT instead of refusing")
     p.add_argument("--timeout", type=float, default=None, metavar="S", help="wall-clock limit per notebook run")
@@ -220,6 +229,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="where no sandbox isolation is available (no root and no user namespaces), grade anyway "
                         "with resource limits only; student code can then read the reference answers and "
                         "change any grade (a warning says what is exposed). Default: refuse, exit status 4")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="grade on the Dask cluster of this scheduler (tcp://HOST:8786, or a scheduler file) instead "
+                        "of local workers; its workers need the instructor's environment, sandbox isolation and "
+                        "these folders at the same paths (see deploy/dask.md). Exit status 5 if it cannot grade")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     _add_course_option(p)
     p.set_defaults(func=_cmd_grade)
@@ -229,7 +242,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("assignment", metavar="ASSIGNMENT")
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--student", default=None)
-    p.add_argument("--db", default=None, metavar="URL")
+    p.add_argument("--db", default=None, metavar="URL", help=_DB_HELP)
     p.add_argument("--workers", type=int, default=None, metavar="N", help="parallel workers (default: one per core)")
     p.add_argument("--timeout", type=float, default=None, metavar="S",
                    help="seconds one notebook's feedback may take before it is stopped (default: 120)")
@@ -243,7 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--format", choices=("csv", "canvas"), default="csv")
     p.add_argument("--to", default=None, metavar="FILE")
-    p.add_argument("--db", default=None, metavar="URL")
+    p.add_argument("--db", default=None, metavar="URL", help=_DB_HELP)
     p.add_argument("--allow-ungraded", action="store_true",
                    help="export although written answers wait for a person (they count as 0)")
     p.add_argument("--canvas-id", action="append", default=[], metavar="ASSIGNMENT=ID",
@@ -274,6 +287,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="The whole cycle on assignments/samples/.")
     p.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "demo-output"), metavar="DIR")
     p.add_argument("--workers", type=int, default=None, metavar="N")
+    p.add_argument("--db", default=None, metavar="URL", help=_DB_HELP)
     p.set_defaults(func=_cmd_demo)
 
     from .hub.commands import add_commands  # `hub` (start, roster, release, feedback) and `collect`

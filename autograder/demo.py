@@ -9,8 +9,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .gradebook_db import display_url
 from .grading import grade_assignment
-from .nbgrader_course import COURSE_ROOT, PROJECT_ROOT, assignment_ids
+from .nbgrader_course import COURSE_ROOT, PROJECT_ROOT, assignment_ids, gradebook_url
 from .release import release
 from .table import grade_table
 
@@ -19,8 +20,12 @@ __all__ = ["run_demo"]
 SAMPLES = COURSE_ROOT / "samples"
 
 
-def run_demo(out: Path = PROJECT_ROOT / "demo-output", workers: int | None = None, echo=print) -> int:
-    """Run the demo; returns an exit status (0 when every submission was graded)."""
+def run_demo(out: Path = PROJECT_ROOT / "demo-output", workers: int | None = None, echo=print,
+             db_url: str | None = None) -> int:
+    """Run the demo; returns an exit status (0 when every submission was graded).
+
+    ``db_url`` is the gradebook (any SQLAlchemy URL, e.g. PostgreSQL's); default SQLite in ``out``.
+    """
     assignments = assignment_ids(COURSE_ROOT)
     if not assignments:
         echo("the course has no assignments under assignments/source")
@@ -34,7 +39,7 @@ def run_demo(out: Path = PROJECT_ROOT / "demo-output", workers: int | None = Non
             echo(f"{assignment}: no sample submissions")
             continue
         report = grade_assignment(
-            assignment, SAMPLES, out, workers=workers,
+            assignment, SAMPLES, out, workers=workers, db_url=db_url,
             progress=lambda done, total, student, text, a=assignment: echo(
                 f"  {a} [{done}/{total}] {student}: {text}"),
         )
@@ -46,5 +51,6 @@ def run_demo(out: Path = PROJECT_ROOT / "demo-output", workers: int | None = Non
     echo("")
     echo(grade_table(rows))
     echo("")
-    echo(f"grades: {out / 'grades.csv'}   feedback: {out / 'feedback'}   gradebook: {out / 'gradebook.db'}")
+    echo(f"grades: {out / 'grades.csv'}   feedback: {out / 'feedback'}   "
+         f"gradebook: {display_url(gradebook_url(Path(out), db_url))}")  # never a password
     return 1 if not_graded else 0

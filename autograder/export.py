@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import CourseError
+from .nbgrader_course import gradebook_url
 from .safe_text import csv_cell, printable_name, write_safe_csv
 
 __all__ = ["CANVAS_FIXED", "HAND_GRADED", "ExportResult", "Pending", "UngradedAnswers", "export",
@@ -176,7 +177,7 @@ def refresh_grades_csv(out: Path, db_url: str | None = None) -> tuple[int, str]:
     path = out / "grades.csv"
     if not path.is_file():
         return 0, f"no {path} to refresh"
-    db = db_url or f"sqlite:///{out.resolve() / 'gradebook.db'}"
+    db = gradebook_url(out, db_url)
     lock_path = out / ".dyncourse" / "grader.lock"
     lock = open(lock_path, "a+") if lock_path.parent.is_dir() else None  # noqa: SIM115 - closed below
     try:
@@ -254,7 +255,7 @@ def export(out: Path, *, fmt: str = "csv", to: Path | None = None, db_url: str |
     to : Path, optional
         Target file; default ``out/gradebook-export.csv`` or ``out/canvas-grades.csv``.
     db_url : str, optional
-        The gradebook; default ``out/gradebook.db``.
+        The gradebook; default: the one ``out`` was graded into (:func:`autograder.nbgrader_course.gradebook_url`).
     allow_ungraded : bool
         Export even though written answers wait for a person (they count as 0 of their points).
     canvas_ids : dict, optional
@@ -276,7 +277,7 @@ def export(out: Path, *, fmt: str = "csv", to: Path | None = None, db_url: str |
     if fmt not in ("csv", "canvas"):
         raise CourseError(f"unknown export format {fmt!r} (csv or canvas)")
     out = Path(out)
-    db = db_url or f"sqlite:///{out.resolve() / 'gradebook.db'}"
+    db = gradebook_url(out, db_url)
     result = ExportResult(None)
     if refresh:
         result.refreshed, result.refresh_note = refresh_grades_csv(out, db)

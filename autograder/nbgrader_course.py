@@ -7,6 +7,7 @@ so ``nbgrader formgrader``, ``nbgrader export`` and ``nbgrader generate_feedback
 
 from __future__ import annotations
 
+import functools
 import logging
 import os
 import sys
@@ -14,8 +15,8 @@ from pathlib import Path
 
 from traitlets.config import Config
 
-__all__ = ["COURSE_ID", "COURSE_ROOT", "NBGRADER_EXPORT_CSV", "api", "assignment_ids", "configure", "db_url_for",
-           "ensure_alembic", "open_gradebook", "write_output_config"]
+__all__ = ["COURSE_ID", "COURSE_ROOT", "NBGRADER_EXPORT_CSV", "api", "assignment_ids", "configure", "configured_db_url",
+           "db_url_for", "ensure_alembic", "gradebook_url", "open_gradebook", "write_output_config"]
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 COURSE_ROOT = Path(os.environ.get("DYNCOURSE_COURSE") or PROJECT_ROOT / "assignments").resolve()
@@ -31,28 +32,81 @@ _OUTPUT_CONFIG_MARK = "# nbgrader configuration written by `dyncourse grade`"
 
 
 def ensure_alembic() -> None:
-    """Put this environment's ``bin`` on ``PATH``, where nbgrader looks for ``alembic``.
+    """Put this environment's ``bin`` on ``PATH``, where nbgrader looks for ``alembic``; read the schema's head here.
 
     nbgrader runs the ``alembic`` program to check a gradebook's schema; from an environment that is
-    not activated it would not be found.  Called by whatever opens a gradebook or runs an nbgrader app,
-    not at import, so that importing this module changes nothing.
+    not activated it would not be found.  A new gradebook only needs the newest revision of nbgrader's
+    schema (``alembic heads``), which nbgrader asks a new ``alembic`` process for, about 3 s of a
+    grading run; :func:`alembic_head` reads the same revision from nbgrader's migration scripts, in
+    this process, once.  Called by whatever opens a gradebook or runs an nbgrader app, not at import,
+    so that importing this module changes nothing.
     """
     bin_dir = str(Path(sys.executable).parent)
     if bin_dir not in os.environ.get("PATH", "").split(os.pathsep):
         os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")
+    import nbgrader.api
+
+    if getattr(nbgrader.api.get_alembic_version, "__module__", None) != __name__:
+        nbgrader.api.get_alembic_version = alembic_head
+
+
+@functools.cache
+def alembic_head() -> str:
+    """The newest revision of nbgrader's gradebook schema, as ``alembic heads`` prints it for nbgrader."""
+    from alembic.config import Config as AlembicConfig
+    from alembic.script import ScriptDirectory
+    from nbgrader.dbutil import ALEMBIC_DIR
+
+    config = AlembicConfig()
+    config.set_main_option("script_location", ALEMBIC_DIR)
+    return ScriptDirectory.from_config(config).get_current_head()
 
 
 def open_gradebook(db_url: str):
-    """nbgrader's ``Gradebook`` on ``db_url`` (with :func:`ensure_alembic` first)."""
+    """nbgrader's ``Gradebook`` on ``db_url`` (with :func:`ensure_alembic` first).
+
+    On PostgreSQL the opening holds :func:`autograder.gradebook_db.schema_lock`, so that graders that
+    open a new database at once do not both create its tables.
+    """
     from nbgrader.api import Gradebook
 
+    from .gradebook_db import schema_lock
+
     ensure_alembic()
-    return Gradebook(db_url)
+    with schema_lock(db_url):
+        return Gradebook(db_url)
 
 
 def db_url_for(root: Path) -> str:
     """The default gradebook of a course root: SQLite in the root."""
     return f"sqlite:///{Path(root).resolve() / 'gradebook.db'}"
+
+
+def configured_db_url(root: Path) -> str | None:
+    """The gradebook URL ``root/nbgrader_config.py`` sets, when it sets another than :func:`db_url_for`'s.
+
+    ``dyncourse grade --db URL`` records the URL there (for formgrader and ``nbgrader`` run in ``root``),
+    so later commands on the same folder use that gradebook without being told again.
+    """
+    path = Path(root) / "nbgrader_config.py"
+    if not path.is_file():
+        return None
+    from traitlets.config.loader import PyFileConfigLoader
+
+    try:
+        config = PyFileConfigLoader(path.name, path=str(path.parent)).load_config()
+    except Exception:  # noqa: BLE001 - a broken configuration is nbgrader's to report; ours is the default
+        return None
+    url = config.CourseDirectory.get("db_url") if "CourseDirectory" in config else None
+    return url if isinstance(url, str) and url and url != db_url_for(root) else None
+
+
+def gradebook_url(root: Path, db_url: str | None = None) -> str:
+    """The gradebook of course root ``root``: ``db_url``, else ``$DYNCOURSE_DB_URL``, else what ``root``'s
+    configuration sets (:func:`configured_db_url`), else SQLite in ``root``."""
+    from .gradebook_db import DB_URL_VAR
+
+    return db_url or os.environ.get(DB_URL_VAR) or configured_db_url(root) or db_url_for(root)
 
 
 def configure(c: Config, root: Path, db_url: str | None = None) -> Config:
@@ -93,7 +147,8 @@ def write_output_config(out: Path, db_url: str | None = None) -> Path | None:
     path = Path(out) / "nbgrader_config.py"
     if path.exists() and not path.read_text(errors="replace").startswith(_OUTPUT_CONFIG_MARK):
         return None
-    db = "" if db_url is None else f", db_url={db_url!r}"
+    # The URL as given, password included (formgrader needs it): the file is the owner's alone (0600).
+    db = "" if db_url is None or db_url == db_url_for(out) else f", db_url={db_url!r}"
     text = (f"{_OUTPUT_CONFIG_MARK} (it rewrites this file; delete the first line to keep your own edits).\n"
             "from pathlib import Path\n\n"
             "from autograder.nbgrader_course import configure\n\n"
@@ -142,6 +197,7 @@ def generate_feedback(root: Path, assignment: str, student: str, db_url: str | N
             str(ours), str(Path(nbgrader.__file__).resolve().parent / "server_extensions" / "formgrader" / "templates")]
         # the template loads no MathJax: its markdown filter writes formulas as MathML
         c.HTMLExporter.filters = {"markdown2html": "autograder.feedback_math.markdown2html"}
+        c.GenerateFeedback.exporter_class = "autograder.feedback_exporter.FeedbackExporter"
     with temp_attrs(nb_api.coursedir, assignment_id=assignment, student_id=student):
         nb_api.config.merge(c)  # read by the converter's __init__, which keeps a configured template
         app = GenerateFeedback(coursedir=nb_api.coursedir, parent=nb_api)

@@ -1,19 +1,22 @@
 """Grading throughput: stock ``nbgrader autograde`` against ``dyncourse grade`` on the same class.
 
 Run as a script (``make bench``).  It builds a small 00-simulation-like course in a temporary folder
-(the pendulum's right-hand side, string tension and period, a plotting cell, a written answer), whose
-test cells are plain ``assert`` cells against fixed numbers, so that stock nbgrader has something
-honest to execute; our grader ignores their source and runs the sealed registry checks instead.
-It derives 40 submissions from the release (correct, partly wrong, blank), then grades them:
+(the pendulum's right-hand side, string tension and period, a plotting cell, a written answer) twice:
+for stock nbgrader with plain ``assert`` test cells against fixed numbers, so that it has something
+honest to execute, and for ours with the check call in each test cell, as the course's notebooks have
+(our grader runs the sealed registry checks).  It derives 40 submissions from the release (correct,
+partly wrong, blank), the same students' work for both, then grades them:
 
 1. stock ``nbgrader autograde 00-simulation --force`` (all students, one kernel per notebook), and
    ``nbgrader generate_feedback`` after it;
 2. ``dyncourse grade --workers 2 --no-feedback``, from a fresh output folder (its own
    ``generate_assignment`` included);
-3. ``dyncourse grade --workers 2`` with feedback, from another fresh output folder.
+3. ``dyncourse grade --workers 2`` with feedback, from another fresh output folder;
+4. both again with the sandbox zygote turned off (``DYNCOURSE_SANDBOX_ZYGOTE=0``: a fresh
+   interpreter per sealed run, as before the zygote).
 
-It prints the wall time and submissions per minute of each, and the ratio (goal: ours at least 1.5x
-stock's rate on 2 cores while doing the sealed checks).  It also times one formative
+It prints the wall time and submissions per minute of each, and the ratio (goal: ours at least 5x
+stock's rate on 2 cores while doing the sealed checks, with and without feedback).  It also times one formative
 ``check("pendulum_rhs", pendulum_rhs)`` cell in a real kernel (started with ``jupyter_client``).
 
 ``--profile`` adds where our time goes: a sandbox boot, the student's cells, the reference values,
@@ -43,7 +46,7 @@ from autograder import authoring as au  # noqa: E402
 A = "00-simulation"
 NB = "pendulum"
 N_STUDENTS = 40
-GOAL = 1.5
+GOAL = 5.0
 BIN = Path(sys.executable).parent
 
 SETUP = "import math\nimport numpy as np\nimport matplotlib.pyplot as plt\nfrom dyncourse import Event, simulate"
@@ -146,12 +149,17 @@ def _test_cell(fn: str):
     return cell
 
 
-def build_course(root: Path) -> None:
-    """Source notebook of the benchmark course under ``root/source/A``."""
+def build_course(root: Path, *, stock: bool) -> None:
+    """Source notebook of the benchmark course under ``root/source/A``.
+
+    Stock nbgrader's test cells hold plain asserts, which it executes; ours hold the check call, as the
+    course's notebooks do (our release refuses test code in a check cell: the grader would ignore it).
+    """
     cells = [au.markdown("# The simple pendulum\nWrite the three functions; the tests below check them."),
              au.code(SETUP, locked_id="setup")]
     for fn in ("pendulum_rhs", "pendulum_tension", "pendulum_period"):
-        cells += [au.markdown(f"## `{fn}`"), au.solution(fn, SOLUTIONS[fn]), _test_cell(fn)]
+        test = _test_cell(fn) if stock else au.check_cell(fn, POINTS[fn])
+        cells += [au.markdown(f"## `{fn}`"), au.solution(fn, SOLUTIONS[fn]), test]
         if fn == "pendulum_rhs":
             cells.append(au.code(PLOT))
     cells += [au.markdown("Why is the energy conserved?"), au.manual_answer("answer_energy", 2)]
@@ -186,6 +194,21 @@ def make_submissions(release_nb: Path, subs: Path, n: int) -> dict[str, str]:
     return kinds
 
 
+def with_check_cells(subs: Path, dest: Path) -> Path:
+    """The same submissions with our check cells in place of stock's assert cells (the students' work unchanged)."""
+    for path in sorted(subs.glob(f"*/{A}/{NB}.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        for i, cell in enumerate(nb.cells):
+            gid = cell.metadata.get("nbgrader", {}).get("grade_id", "")
+            if gid.startswith("test_"):
+                fn = gid.removeprefix("test_")
+                nb.cells[i] = au.check_cell(fn, POINTS[fn])
+        target = dest / path.relative_to(subs)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        nbformat.write(nb, target)
+    return dest
+
+
 def _env() -> dict:
     env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}", MPLBACKEND="Agg")
     env.pop("DYNCOURSE_FAULT", None)
@@ -195,10 +218,10 @@ def _env() -> dict:
 LOADS: list[float] = []
 
 
-def timed(cmd: list[str], cwd: Path) -> float:
-    """Wall time of ``cmd``; the 1-minute load average at its end goes to ``LOADS``."""
+def timed(cmd: list[str], cwd: Path, **env: str) -> float:
+    """Wall time of ``cmd`` (with ``env`` added); the 1-minute load average at its end goes to ``LOADS``."""
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=cwd, env=_env(), capture_output=True, text=True)
+    proc = subprocess.run(cmd, cwd=cwd, env={**_env(), **env}, capture_output=True, text=True)
     seconds = time.perf_counter() - t0
     LOADS.append(os.getloadavg()[0])
     if proc.returncode != 0:
@@ -229,13 +252,16 @@ def our_scores(out: Path) -> dict[str, float]:
     return totals
 
 
-def formative_check_in_kernel() -> tuple[float, float, float]:
-    """(kernel start, first check call, second check call) in seconds, in a real IPython kernel."""
+def formative_check_in_kernel(folder: Path) -> tuple[float, float, float]:
+    """(kernel start, first check call, second check call) in seconds, in a real IPython kernel in ``folder``.
+
+    ``folder`` is a released assignment's: the check data (``dyncourse-checks.json``) is found there.
+    """
     from jupyter_client.manager import start_new_kernel
 
     quiet = {"output_hook": lambda msg: None, "timeout": 300}
     t0 = time.perf_counter()
-    km, kc = start_new_kernel(kernel_name="python3", env=_env(), cwd=str(ROOT))
+    km, kc = start_new_kernel(kernel_name="python3", env=_env(), cwd=str(folder))
     try:
         t_start = time.perf_counter() - t0
         kc.execute_interactive(SETUP + "\n" + _body("pendulum_rhs"), **quiet)
@@ -271,14 +297,24 @@ def profile(course_src: Path, work: Path, subs: Path, kinds: dict[str, str]) -> 
     line("prepare_course (generate_assignment into a new gradebook)", time.perf_counter() - t0)
     trivial = ("def f():\n    return 1.0", [{"exercise": "f", "function": "f",
                                                "cases": [{"kind": "call", "args": [], "options": {}}]}])
-    t0 = time.perf_counter()
-    run_sealed([trivial[0]], trivial[1])
-    t_boot = time.perf_counter() - t0
-    line("sandbox round trip (start, numpy, one call, exit)", t_boot)
-    t0 = time.perf_counter()
-    run_sealed([SETUP, trivial[0]], trivial[1])
-    line("  + the notebook's setup imports (matplotlib, scipy)", time.perf_counter() - t0 - t_boot)
-    exercises = registry.by_assignment(A)
+    from autograder.sandbox import zygote
+
+    for label, switch in (("a fresh interpreter per run", "0"), ("forked by the zygote", "1")):
+        os.environ[zygote.ZYGOTE_VAR] = switch
+        if switch == "1":
+            t0 = time.perf_counter()
+            zygote.warm()
+            line("zygote start (interpreter and libraries; once per grading run)", time.perf_counter() - t0)
+        run_sealed([trivial[0]], trivial[1])  # warm the file cache
+        t0 = time.perf_counter()
+        run_sealed([trivial[0]], trivial[1])
+        t_boot = time.perf_counter() - t0
+        line(f"sandbox round trip, {label} (start, numpy, one call, exit)", t_boot)
+        t0 = time.perf_counter()
+        run_sealed([SETUP, trivial[0]], trivial[1])
+        line("  + the notebook's setup imports (matplotlib, scipy)", time.perf_counter() - t0 - t_boot)
+    os.environ.pop(zygote.ZYGOTE_VAR)
+    exercises = [ex for ex in registry.by_assignment(A) if ex.id in CORRECT[0]]  # this course's three
     _REFERENCE_CACHE.clear()
     t0 = time.perf_counter()
     for ex in exercises:
@@ -317,7 +353,7 @@ def main(argv=None) -> int:
     work = Path(tempfile.mkdtemp(prefix="dyncourse-bench-"))
     try:
         stock = work / "stock"
-        build_course(stock)
+        build_course(stock, stock=True)
         (stock / "nbgrader_config.py").write_text('c = get_config()\nc.CourseDirectory.course_id = "stock"\n')
         t_generate = timed([str(BIN / "nbgrader"), "generate_assignment", A, "--create", "--force"], stock)
         release_nb = stock / "release" / A / f"{NB}.ipynb"
@@ -335,21 +371,28 @@ def main(argv=None) -> int:
         t_stock = timed([str(BIN / "nbgrader"), "autograde", A, "--force"], stock)
         t_stock_fb = timed([str(BIN / "nbgrader"), "generate_feedback", A, "--force"], stock)
         course_src = work / "ours"
-        build_course(course_src)
-        grade = [str(BIN / "dyncourse"), "grade", A, "--submissions", str(subs), "--workers", "2", "--quiet",
+        build_course(course_src, stock=False)
+        ours_subs = with_check_cells(subs, work / "our-submissions")
+        grade = [str(BIN / "dyncourse"), "grade", A, "--submissions", str(ours_subs), "--workers", "2", "--quiet",
                  "--course", str(course_src)]
         t_ours = timed([*grade, "--out", str(work / "out-nofb"), "--no-feedback"], work)
         t_ours_fb = timed([*grade, "--out", str(work / "out-fb")], work)
+        fresh = {"DYNCOURSE_SANDBOX_ZYGOTE": "0"}  # before the zygote: an interpreter per sealed run
+        t_fresh = timed([*grade, "--out", str(work / "out-nofb-fresh"), "--no-feedback"], work, **fresh)
+        t_fresh_fb = timed([*grade, "--out", str(work / "out-fb-fresh")], work, **fresh)
 
         def rate(seconds: float) -> float:
             return n / seconds * 60.0
 
-        load = dict(zip(("generate", "stock", "stock_fb", "ours", "ours_fb"), LOADS, strict=True))
+        load = dict(zip(("generate", "stock", "stock_fb", "ours", "ours_fb", "fresh", "fresh_fb"), LOADS,
+                        strict=True))
         rows = [
             ("stock nbgrader autograde", t_stock, load["stock"]),
             ("stock nbgrader autograde + generate_feedback", t_stock + t_stock_fb, load["stock_fb"]),
             ("dyncourse grade --workers 2 --no-feedback", t_ours, load["ours"]),
             ("dyncourse grade --workers 2 (with feedback)", t_ours_fb, load["ours_fb"]),
+            ("  the same, no zygote, --no-feedback", t_fresh, load["fresh"]),
+            ("  the same, no zygote, with feedback", t_fresh_fb, load["fresh_fb"]),
         ]
         print(f"\n  {'':<48}{'wall [s]':>10}{'per minute':>12}{'load after':>12}")
         for label, seconds, after in rows:
@@ -360,6 +403,8 @@ def main(argv=None) -> int:
         ratio_fb = (t_stock + t_stock_fb) / t_ours_fb
         print(f"\n  ratio, no feedback:   {ratio:5.2f}x stock's rate   (goal >= {GOAL}x)")
         print(f"  ratio, with feedback: {ratio_fb:5.2f}x")
+        print(f"  without the zygote:   {t_stock / t_fresh:5.2f}x and {(t_stock + t_stock_fb) / t_fresh_fb:5.2f}x "
+              f"(the zygote: {t_fresh / t_ours:4.2f}x and {t_fresh_fb / t_ours_fb:4.2f}x faster)")
 
         stock_total, ours_total = stock_scores(stock), our_scores(work / "out-nofb")
         print("\n  mean auto score by kind (stock's plain asserts | our sealed checks), out of 8:")
@@ -368,15 +413,16 @@ def main(argv=None) -> int:
             print(f"    {kind:<14}{np.mean([stock_total[s] for s in who]):6.2f} | "
                   f"{np.mean([ours_total[s] for s in who]):6.2f}")
 
-        t_start, t_first, t_second = formative_check_in_kernel()
+        t_start, t_first, t_second = formative_check_in_kernel(work / "out-nofb" / "release" / A)
         print(f"\n  formative check('pendulum_rhs', ...) in a kernel: first call {t_first:.2f} s (imports "
               f"included), again {t_second:.2f} s; kernel start {t_start:.1f} s")
         if args.profile or ratio < GOAL:
-            profile(course_src, work, subs, kinds)
+            profile(course_src, work, ours_subs, kinds)
         if args.keep:
             print(f"\n  kept {work}")
         summary = {"students": n, "stock_s": t_stock, "stock_feedback_s": t_stock_fb, "ours_s": t_ours,
                    "ours_feedback_s": t_ours_fb, "ratio": ratio, "ratio_feedback": ratio_fb,
+                   "no_zygote_s": t_fresh, "no_zygote_feedback_s": t_fresh_fb,
                    "check_first_s": t_first, "check_again_s": t_second}
         print("\n" + json.dumps(summary))
         return 0 if ratio >= GOAL else 1

@@ -8,7 +8,7 @@ COPY autograder /opt/dyncourse/autograder
 COPY course /opt/dyncourse/course
 COPY assignments/source /home/jovyan/course/source
 COPY assignments/nbgrader_config.py /home/jovyan/course/nbgrader_config.py
-RUN pip install --no-cache-dir /opt/dyncourse/runtime '/opt/dyncourse[hub]' \
+RUN pip install --no-cache-dir /opt/dyncourse/runtime '/opt/dyncourse[hub,dask]' \
  && chown -R jovyan /home/jovyan/course
 COPY deploy/jupyter/instructors /etc/jupyter
 ENV DYNCOURSE_COURSE=/home/jovyan/course

@@ -20,7 +20,8 @@ their own (:data:`WORKER_MEMORY_BYTES`).  Ids and messages are printed and writt
 :mod:`autograder.safe_text`.
 
 The package, one idea a module: :mod:`~autograder.grading.run` (a run), :mod:`~autograder.grading.pool`
-(the worker processes), :mod:`~autograder.grading.one_submission` (what a worker does),
+(the worker processes), :mod:`~autograder.grading.dask_pool` (the same workers on a Dask cluster,
+``grade_assignment(..., scheduler=ADDRESS)``), :mod:`~autograder.grading.one_submission` (what a worker does),
 :mod:`~autograder.grading.autograded` (the notebook feedback and formgrader show),
 :mod:`~autograder.grading.ledger` (recording), :mod:`~autograder.grading.feedback` (the pages),
 :mod:`~autograder.grading.output_course` (the output folder as a course), :mod:`~autograder.grading.report`

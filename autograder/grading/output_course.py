@@ -9,7 +9,8 @@ import shutil
 from pathlib import Path
 
 from ..errors import NotFound, StepFailed
-from ..nbgrader_course import COURSE_ROOT, api, write_output_config
+from ..gradebook_db import display_url
+from ..nbgrader_course import COURSE_ROOT, api, db_url_for, write_output_config
 from ..safe_text import scrub_surrogates
 
 __all__ = ["atomic_write", "prepare_course", "private_seed"]
@@ -35,7 +36,10 @@ def prepare_course(assignment: str, out: Path, *, source_root: Path = COURSE_ROO
     state = out / ".dyncourse"
     state.mkdir(parents=True, exist_ok=True)
     write_output_config(out, db_url)  # so that `nbgrader export` there keeps off our grades.csv
-    digest = _digest_dir(src)
+    # A release is made into one gradebook: another (a new --db) needs the assignment put into it too.  The
+    # folder's own SQLite gradebook is named as such, not by path, so a copied output folder stays released.
+    url = db_url or db_url_for(out)
+    digest = f"{_digest_dir(src)} {'own gradebook' if url == db_url_for(out) else display_url(url)}"
     stamp = state / f"{assignment}.source-sha256"
     release = out / "release" / assignment
     if stamp.exists() and stamp.read_text() == digest and release.is_dir():

@@ -11,7 +11,7 @@ import nbformat
 
 from .. import registry
 from ..checks import reference_values
-from ..sandbox import Limits
+from ..sandbox import Limits, zygote
 from ..submission import released_layout
 from .faults import fault_hook
 from .one_submission import grade_submission, result_row
@@ -102,9 +102,6 @@ def run_pool(tasks, workers, commit, assignment, notebooks, *, keep_from_workers
     once too, then recorded as :data:`NOT_GRADED`, and the next run grades it.
     ``commit(result, task)`` records each submission.
     """
-    import multiprocessing
-    from multiprocessing.connection import wait
-
     if not tasks:
         return
     for ex in registry.by_assignment(assignment):
@@ -117,6 +114,15 @@ def run_pool(tasks, workers, commit, assignment, notebooks, *, keep_from_workers
         import matplotlib.figure  # noqa: F401
     except ImportError:
         pass
+    # One pre-loaded sandbox zygote for the run, started before the workers fork, so that they all use it.
+    with zygote.for_run(Limits(**tasks[0].get("limits", {}))):
+        _run_workers(tasks, workers, commit, notebooks, keep_from_workers)
+
+
+def _run_workers(tasks, workers, commit, notebooks, keep_from_workers) -> None:
+    import multiprocessing
+    from multiprocessing.connection import wait
+
     ctx = multiprocessing.get_context("fork")
     queue, deaths, infra, running = deque(tasks), {}, {}, {}
     me = os.getpid()

@@ -9,7 +9,8 @@ import time
 import warnings
 from pathlib import Path
 
-from ..nbgrader_course import COURSE_ROOT, open_gradebook
+from ..gradebook_db import gradebook_paths
+from ..nbgrader_course import COURSE_ROOT, gradebook_url, open_gradebook
 from ..safe_text import printable_name, scrub_surrogates, write_safe_csv
 from .feedback import write_feedback
 from .ledger import (
@@ -54,7 +55,7 @@ class _Lock:
 def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: int | None = None,
                      source_root: Path = COURSE_ROOT, db_url: str | None = None, feedback: bool = True,
                      wait: bool = False, limits: dict | None = None, progress=None,
-                     allow_unsealed: bool = False) -> GradeReport:
+                     allow_unsealed: bool = False, scheduler: str | None = None) -> GradeReport:
     """Grade every submission of ``assignment`` under ``submissions`` into ``out``.
 
     Parameters
@@ -68,7 +69,9 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
     workers : int, optional
         Parallel workers (default: one per core).
     db_url : str, optional
-        Any SQLAlchemy URL for the gradebook (default: SQLite in ``out``).
+        Any SQLAlchemy URL for the gradebook, e.g. ``postgresql+psycopg://grader@db.example.edu/course``
+        for a gradebook several graders share (default: ``$DYNCOURSE_DB_URL``, else the one ``out``'s
+        ``nbgrader_config.py`` names, else SQLite in ``out``).  It is recorded in that file (mode 0600).
     feedback : bool
         Also write per-student feedback HTML with nbgrader.
     wait : bool
@@ -80,6 +83,10 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
     allow_unsealed : bool
         Where no sandbox isolation can be had, grade anyway with resource limits only (student code
         then reaches everything this user can: see :func:`autograder.sandbox.unsealed_warning`).
+    scheduler : str, optional
+        A Dask scheduler's address (or scheduler file): grade on its cluster's workers instead of
+        ``workers`` local processes (:mod:`autograder.grading.dask_pool`); this process still records
+        everything, and the workers must see the course's folders at the same paths.
 
     Returns
     -------
@@ -89,11 +96,13 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
     ------
     autograder.sandbox.SandboxUnavailable
         When no isolation can be had and ``allow_unsealed`` is not set: nothing is graded.
+    autograder.grading.dask_pool.ClusterUnavailable
+        With ``scheduler``: the cluster cannot be reached, or a worker cannot see the course's files.
     """
 
     from ..sandbox import SandboxUnavailable, isolation_level
 
-    if isolation_level() == "none" and not allow_unsealed:
+    if scheduler is None and isolation_level() == "none" and not allow_unsealed:  # on Dask, each worker is asked
         raise SandboxUnavailable("no sandbox isolation is available on this machine (not root, and unprivileged "
                                  "user namespaces do not work): refusing to run student code unsealed; pass "
                                  "--allow-unsealed to grade anyway, exposing the reference answers, the output "
@@ -105,9 +114,11 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
     lock = _Lock(out / ".dyncourse" / "grader.lock", wait)
     report = GradeReport(assignment, out)
     try:
-        release = prepare_course(assignment, out, source_root=source_root, db_url=db_url)
+        db = gradebook_url(out, db_url)
+        with open_gradebook(db):
+            pass  # its tables exist before nbgrader's own apps open it (created once, see open_gradebook)
+        release = prepare_course(assignment, out, source_root=source_root, db_url=db)
         notebooks = {p.stem: str(p) for p in sorted(release.glob("*.ipynb"))}
-        db = db_url or f"sqlite:///{out / 'gradebook.db'}"
         seed = private_seed(out)
         late = late_penalties([source_root, out])  # nbgrader's late-penalty settings, the course's then out's
         ledger_dir = out / ".dyncourse" / "results" / assignment
@@ -135,7 +146,7 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
             tasks.append({"student": student, "student_id": printable_name(student), "assignment": assignment,
                           "submission": str(folder), "notebooks": notebooks, "seed": seed, "digest": digest,
                           "limits": limits or {}, "hidden": [str(submissions), str(out), str(source_root),
-                                                             *_db_folder(db_url)]})
+                                                             *gradebook_paths(db)]})
 
         gradebook = None
         unrecorded: list[dict] = []  # rows whose ledger entry could not be written either (kept for grades.csv)
@@ -150,7 +161,13 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
         def commit(res: dict, task: dict) -> None:
             nonlocal gradebook
             try:
-                record(res)
+                try:
+                    record(res)
+                except Exception:  # noqa: BLE001 - once more, on a fresh transaction (see below)
+                    # A gradebook shared with other graders: one may have added this student a moment ago
+                    # (a unique key), or the database server restarted (a dead connection, replaced).
+                    gradebook = rolled_back(gradebook)
+                    record(res)
             except Exception as exc:  # noqa: BLE001 - one submission's data must not stop the class
                 gradebook = rolled_back(gradebook)
                 res = failed_result(task, notebooks, "error",
@@ -183,8 +200,13 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
             if progress:
                 progress(report.done, len(students), task["student_id"], "refused (folder name)")
         try:
-            run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks,
-                      keep_from_workers=(lock.fh.fileno(),))
+            if scheduler:
+                from .dask_pool import run_dask_pool
+
+                run_dask_pool(tasks, scheduler, commit, assignment, notebooks)
+            else:
+                run_pool(tasks, workers or os.cpu_count() or 1, commit, assignment, notebooks,
+                         keep_from_workers=(lock.fh.fileno(),))
         finally:
             if gradebook is not None:
                 gradebook.close()
@@ -205,13 +227,6 @@ def grade_assignment(assignment: str, submissions: Path, out: Path, *, workers: 
         lock.release()
     report.seconds = time.monotonic() - t0
     return report
-
-
-def _db_folder(db_url: str | None) -> list[str]:
-    """The folder of an SQLite gradebook given by URL (hidden from graded code, like ``out``)."""
-    if not db_url or not db_url.startswith("sqlite:///") or db_url == "sqlite:///:memory:":
-        return []
-    return [str(Path(db_url[len("sqlite:///"):].split("?")[0]).resolve().parent)]
 
 
 def _progress_text(rows: list[dict]) -> str:

@@ -15,7 +15,12 @@ from pathlib import Path
 from ..errors import StepFailed
 from .settings import check_username
 
-__all__ = ["check_runnable", "ensure_user", "hand_to", "user_exists"]
+__all__ = ["STAFF_GROUP", "check_runnable", "ensure_staff", "ensure_user", "hand_to", "open_answer_key_warning",
+           "readable_by_others", "user_exists"]
+
+STAFF_GROUP = "dyncourse-staff"
+"""The Unix group of the instructors and the grader: the only accounts that may read the instructor side
+(its environment holds the reference answers).  ``make hub`` gives that environment to this group."""
 
 
 def user_exists(name: str) -> bool:
@@ -73,3 +78,46 @@ def check_runnable(python: str, user: str, module: str = "jupyterhub") -> None:
         raise StepFailed(f"the Unix user {user} cannot run {python} with {module} ({done.stderr.strip()[-300:]}); "
                          f"the servers of the class run as their users: make the environments from a Python "
                          f"every user can run (e.g. PYTHON=/usr/bin/python3 make hub), installed where all may read")
+
+
+def ensure_staff(names, group: str = STAFF_GROUP) -> None:
+    """Make the Unix group ``group`` (unless it exists) and add each of ``names`` to it."""
+    import grp
+
+    try:
+        grp.getgrnam(group)
+    except KeyError:
+        done = subprocess.run(["groupadd", "--system", group], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise StepFailed(f"groupadd {group} failed: {done.stderr.strip()}") from None
+    members = set(grp.getgrnam(group).gr_mem)
+    for name in names:
+        if name not in members:
+            done = subprocess.run(["usermod", "--append", "--groups", group, name], capture_output=True, text=True)
+            if done.returncode != 0:
+                raise StepFailed(f"usermod -aG {group} {name} failed: {done.stderr.strip()}")
+
+
+def readable_by_others(paths, user: str = "nobody") -> list[str]:
+    """Those of ``paths`` that ``user`` (an account of no group of the class) can read.
+
+    The class's servers run on this machine as their students, and a student's account is such an
+    account: whatever it may read, a student may read.
+    """
+    readable = []
+    for path in paths:
+        path = Path(path)
+        test = ["test", "-r", str(path), "-a", "-x", str(path)] if path.is_dir() else ["test", "-r", str(path)]
+        done = subprocess.run(["runuser", "-u", user, "--", *test], capture_output=True, cwd="/", timeout=60)
+        if done.returncode == 0:
+            readable.append(str(path))
+    return readable
+
+
+def open_answer_key_warning(readable: list[str]) -> str:
+    """What to tell the instructor when the answer key can be read by every account (see :func:`readable_by_others`)."""
+    return (f"WARNING: the reference answers or the course's source notebooks can be read by every user of this "
+            f"machine, so by every student of the hub: {', '.join(readable)}. Install the instructor side where "
+            f"only the instructors and the grader may read (`make hub` puts it and the course in "
+            f"/opt/dyncourse/instructor and /opt/dyncourse/course, for the group {STAFF_GROUP} only), or close "
+            f"those folders to other users")

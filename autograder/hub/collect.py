@@ -7,8 +7,11 @@ only warns.  Here the student id is the login of the folder's Unix owner, which 
 what the name claims is recorded, never believed.
 
 For each student the latest submission is kept (nbgrader's ``timestamp.txt``, as its collect and its
-late-penalty settings read it); a collected copy is replaced only by a later one (a submission changed
-in the exchange after it was collected is not taken again: it is reported as backdated).
+late-penalty settings read it); a collected copy is replaced only by a later one.  ``timestamp.txt`` is
+written by the student's own process, so it can lie: a submission that claims a time more than
+:data:`BACKDATE_SLACK_SECONDS` before its files last changed (their status-change time, which only the
+kernel sets) is dated by that change instead, and reported, so a backdated timestamp cannot dodge a
+late penalty (and a submission edited in the exchange after it was collected counts as a new one).
 
 Students submit while collect and grading run.  nbgrader's submit copies the notebooks into the
 exchange first and writes ``timestamp.txt`` and ``submission_secret.txt`` last, so a folder without
@@ -37,7 +40,7 @@ __all__ = ["Collected", "CollectReport", "Submission", "collect", "inbound_submi
 MAX_FILE_BYTES = 50 * 1024 * 1024
 """Larger files of a submission are left in the exchange (a notebook is far smaller)."""
 BACKDATE_SLACK_SECONDS = 300
-"""A ``timestamp.txt`` earlier than the submission's files by more than this is reported as backdated."""
+"""A ``timestamp.txt`` earlier than the submission's files by more than this is backdated: the files' time counts."""
 
 
 @dataclass(frozen=True)
@@ -47,8 +50,13 @@ class Submission:
     path: Path
     owner: str  # the login of the folder's Unix owner: the student id
     claimed: str  # the student id its name claims
-    timestamp: datetime
+    timestamp: datetime  # when it counts as submitted: its timestamp.txt, unless that is backdated
     changed: float  # the newest status change (ctime) of its files, which only the kernel sets
+    claimed_time: datetime | None = None  # what a backdated timestamp.txt said
+
+    @property
+    def is_backdated(self) -> bool:
+        return self.claimed_time is not None
 
 
 @dataclass
@@ -80,8 +88,8 @@ class CollectReport:
             lines.append(f"  warning: a submission named for {printable_name(sub.claimed)} belongs to the Unix user "
                          f"{sub.owner}: filed as {sub.owner}'s")
         for sub in self.backdated:
-            lines.append(f"  warning: {sub.owner}'s submission says {sub.timestamp:%Y-%m-%d %H:%M:%S} UTC, before its "
-                         "files were written")
+            lines.append(f"  warning: {sub.owner}'s submission says {sub.claimed_time:%Y-%m-%d %H:%M:%S} UTC, before "
+                         f"its files were written: dated {sub.timestamp:%Y-%m-%d %H:%M:%S} UTC, when they were")
         for name, why in self.refused:
             lines.append(f"  refused {printable_name(name)}: {why}")
         return "\n".join(lines)
@@ -145,7 +153,10 @@ def inbound_submissions(inbound: Path, assignment: str) -> tuple[list[Submission
             refused.append((entry.name, "no timestamp nbgrader can read"))
             continue
         changed = max([st.st_ctime, *(s.st_ctime for _, s in _files(folder, st.st_uid))])
-        found.append(Submission(folder, owner, parts[0], when, changed))
+        claimed = None
+        if when.timestamp() < changed - BACKDATE_SLACK_SECONDS:  # the kernel's time, not the student's word
+            claimed, when = when, datetime.fromtimestamp(changed, UTC)
+        found.append(Submission(folder, owner, parts[0], when, changed, claimed))
     return found, refused
 
 
@@ -225,7 +236,7 @@ def collect(assignment: str, exchange: Path, course_id: str, dest: Path, *,
             continue
         if sub.claimed != sub.owner:
             report.impersonations.append(sub)
-        if sub.timestamp.timestamp() < sub.changed - BACKDATE_SLACK_SECONDS:
+        if sub.is_backdated:
             report.backdated.append(sub)
         best = latest.get(sub.owner)
         if best is None or (sub.timestamp, sub.changed) > (best.timestamp, best.changed):

@@ -12,7 +12,8 @@ import sys
 from pathlib import Path
 
 from ..errors import CourseError
-from ..nbgrader_course import db_url_for, open_gradebook, write_output_config
+from ..gradebook_db import DB_URL_VAR, is_sqlite
+from ..nbgrader_course import open_gradebook, write_output_config
 from .settings import DEFAULT_EXCHANGE, DEFAULT_STATE, HubSettings, load_settings
 
 __all__ = ["add_commands", "apply_roster", "prepare_class", "set_due_date"]
@@ -26,9 +27,25 @@ def _need_root(what: str) -> None:
         raise CourseError(f"{what} needs root: it creates Unix accounts and runs each user's server as that user")
 
 
+def _answer_keys(settings: HubSettings) -> list[Path]:
+    """Files that hold answers: the reference modules (``course``, as installed) and the source notebooks."""
+    import course
+
+    keys = sorted(Path(course.__file__).resolve().parent.glob("*.py"))[:3]
+    keys += sorted((Path(settings.course) / "source").glob("*/*.ipynb"))[:3]
+    return keys
+
+
 def prepare_class(settings: HubSettings) -> Path:
     """Accounts, exchange, grading folder and hub files of a class; returns the JupyterHub config file."""
-    from .accounts import check_runnable, ensure_user, hand_to
+    from .accounts import (
+        check_runnable,
+        ensure_staff,
+        ensure_user,
+        hand_to,
+        open_answer_key_warning,
+        readable_by_others,
+    )
     from .config import write_hub_files
     from .exchange import prepare_exchange
 
@@ -36,11 +53,20 @@ def prepare_class(settings: HubSettings) -> Path:
     ensure_user(settings.grader, comment=f"nbgrader grader of {settings.course_id}")
     for name in settings.instructors:
         ensure_user(name, comment=f"instructor of {settings.course_id}")
+    ensure_staff([settings.grader, *settings.instructors], settings.staff_group)  # who may read the instructor side
+    readable = readable_by_others(_answer_keys(settings))
+    if readable:
+        print(open_answer_key_warning(readable), file=sys.stderr, flush=True)
     check_runnable(settings.instructor_python, settings.grader)  # formgrader and the instructors' servers
     check_runnable(settings.student_python, settings.grader)  # the students' servers
+    if settings.db_url and not is_sqlite(settings.db_url):  # formgrader opens a server gradebook with psycopg
+        check_runnable(settings.instructor_python, settings.grader, module="psycopg")
     prepare_exchange(settings.exchange, settings.course_id)
     settings.grades.mkdir(parents=True, exist_ok=True)
-    write_output_config(settings.grades)
+    write_output_config(settings.grades, settings.db_url or None)  # formgrader's and `dyncourse grade`'s gradebook
+    if settings.db_url and not is_sqlite(settings.db_url):
+        with open_gradebook(settings.db_url):
+            pass  # the server is reachable with this URL, and the gradebook's tables are made
     for folder in (settings.grades, settings.submitted):
         hand_to(folder, settings.grader)
     os.chmod(settings.state, 0o755)
@@ -59,7 +85,7 @@ def apply_roster(settings: HubSettings, entries) -> dict:
         raise CourseError(f"on the roster but an instructor or the grader account: {', '.join(plan.conflicts)}")
     listed = [e for e in entries if e.student_id in {*plan.add, *plan.keep}]
     created = [e.student_id for e in listed if ensure_user(e.student_id, comment=e.name)]
-    with open_gradebook(db_url_for(settings.grades)) as gb:
+    with open_gradebook(settings.gradebook) as gb:
         for e in listed:
             first, last = e.first_last
             gb.update_or_create_student(e.student_id, first_name=first, last_name=last, email=e.email or None)
@@ -99,11 +125,16 @@ def _cmd_start(args) -> int:
         settings.instructors = list(args.instructor)
     if args.grader:
         settings.grader = args.grader
+    if args.staff_group:
+        settings.staff_group = args.staff_group
     if args.port:
         settings.port = args.port
     settings.ip = args.ip or settings.ip
     settings.demo_password = args.demo_password or ""
     settings.instructor_python = sys.executable
+    db_url = args.db or os.environ.get(DB_URL_VAR)
+    if db_url is not None:
+        settings.db_url = "" if db_url in ("", "sqlite") else db_url
     if args.student_env:
         settings.student_python = str(Path(args.student_env).resolve() / "bin" / "python")
     settings.__post_init__()  # the logins given on the command line are checked like those read from hub.json
@@ -149,7 +180,7 @@ def set_due_date(settings: HubSettings, assignment: str, due: str) -> str:
         when = parse_utc(due)
     except Exception as exc:  # noqa: BLE001 - dateutil raises several kinds
         raise CourseError(f"--due {due!r}: not a date nbgrader reads (e.g. '2026-12-01 17:00:00 UTC')") from exc
-    with open_gradebook(db_url_for(settings.grades)) as gb:
+    with open_gradebook(settings.gradebook) as gb:
         gb.update_or_create_assignment(assignment, duedate=when)
     hand_to(settings.grades, settings.grader)
     return f"{when:%Y-%m-%d %H:%M:%S} UTC"
@@ -217,10 +248,18 @@ def add_commands(sub) -> None:
                    help="a Unix login of an instructor (repeatable; default: the last ones given)")
     p.add_argument("--grader", default=None, metavar="LOGIN",
                    help="the Unix account formgrader runs as (created if missing; default grader-COURSE_ID)")
+    p.add_argument("--staff-group", default=None, metavar="GROUP",
+                   help="the Unix group of the instructors and the grader, who alone may read the instructor side "
+                        "(created if missing; default dyncourse-staff, the group `make hub` closes it to)")
     p.add_argument("--ip", default=None, help="where the hub listens (default 127.0.0.1)")
     p.add_argument("--port", type=int, default=None)
     p.add_argument("--student-env", default=None, metavar="VENV",
                    help="the students' environment (the student runtime, JupyterLab, nbgrader, JupyterHub)")
+    p.add_argument("--db", default=None, metavar="URL",
+                   help="the gradebook's SQLAlchemy URL (e.g. postgresql+psycopg://grader:PW@HOST/DB), used by "
+                        "formgrader, `dyncourse grade` and the roster; 'sqlite' for SQLite in STATE/grades (the "
+                        f"default, and the last one given is kept). ${DB_URL_VAR} keeps a password off the command "
+                        "line")
     p.add_argument("--demo-password", default=None, metavar="PASSWORD",
                    help="DEMO ONLY: everyone logs in with this one password instead of their own (PAM)")
     p.add_argument("--dry-run", action="store_true", help="write everything, print the command, start nothing")

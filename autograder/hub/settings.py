@@ -8,7 +8,8 @@ One state folder (default ``/srv/dyncourse``) holds everything of the class but 
   (``JUPYTER_CONFIG_PATH``): the course id, the exchange, which nbgrader tools are switched on;
 * ``submitted/`` -- what ``dyncourse collect`` takes out of the exchange (nbgrader's layout);
 * ``grades/`` -- the grading output folder (an nbgrader course root: gradebook, feedback) that
-  formgrader opens.
+  formgrader opens.  The gradebook is SQLite there (``grades/gradebook.db``) unless ``db_url`` names
+  another database (PostgreSQL, for many graders), recorded in ``grades/nbgrader_config.py`` (mode 0600).
 
 ``submitted/`` and ``grades/`` belong to the grader account, which formgrader runs as, and are closed
 to everyone else (mode 0700): a student reads neither the gradebook nor anyone's submission there.
@@ -24,7 +25,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from ..errors import CourseError
-from ..nbgrader_course import COURSE_ID, COURSE_ROOT
+from ..nbgrader_course import COURSE_ID, COURSE_ROOT, db_url_for
 
 __all__ = ["DEFAULT_EXCHANGE", "DEFAULT_STATE", "HubSettings", "check_username", "load_settings"]
 
@@ -73,6 +74,12 @@ class HubSettings:
     instructor_python, student_python : str
         The interpreters of the instructors' and the students' environments (``jupyterhub-singleuser``
         runs from beside them).
+    db_url : str
+        The gradebook's SQLAlchemy URL; empty for SQLite in ``grades/``.  It may hold a password: this
+        file (``hub.json``) and ``grades/nbgrader_config.py`` are closed to everyone else.
+    staff_group : str
+        The Unix group of the instructors and the grader, the only accounts that may read the instructor
+        side (``make hub`` gives its environment and the course to this group).
     """
 
     state: Path = DEFAULT_STATE
@@ -89,6 +96,8 @@ class HubSettings:
     demo_password: str = ""
     instructor_python: str = sys.executable
     student_python: str = sys.executable
+    db_url: str = ""
+    staff_group: str = "dyncourse-staff"
 
     def __post_init__(self):
         self.state, self.course, self.exchange = Path(self.state), Path(self.course), Path(self.exchange)
@@ -110,6 +119,11 @@ class HubSettings:
     def jupyter_dir(self, group: str) -> Path:
         """The Jupyter configuration folder of the servers of ``group`` (``students`` or ``instructors``)."""
         return self.state / "jupyter" / group
+
+    @property
+    def gradebook(self) -> str:
+        """The gradebook's URL: :attr:`db_url`, else SQLite in :attr:`grades`."""
+        return self.db_url or db_url_for(self.grades)
 
     @property
     def roster_file(self) -> Path:

@@ -49,12 +49,18 @@ then compared with the reference like any other -- but cannot crash or mislead t
 figures a cell draws come back too, for feedback only: each is kept only as a real PNG within bounds
 of size and number (:func:`png_problem`, :class:`_FigureBox`), and no check ever reads one.
 
+Runs are forked by a zygote (:mod:`~autograder.sandbox.zygote`): one interpreter per grader that has
+imported the course's libraries once, so that a run costs a fork instead of an interpreter start and
+its imports.  The zygote never runs student code; each fork makes its own namespaces and seals itself
+as above, so nothing one run changes reaches the next.
+
 The package, one idea a module: :mod:`~autograder.sandbox.run` (one run, its attempts and outcome),
 :mod:`~autograder.sandbox.process` (one subprocess under deadlines), :mod:`~autograder.sandbox.child`
 (the program inside), :mod:`~autograder.sandbox.isolation` (what this machine can seal with),
 :mod:`~autograder.sandbox.cover` (what is covered), :mod:`~autograder.sandbox.interpreter` (which Python
 runs the code), :mod:`~autograder.sandbox.reports` (the report channel and output rebuilding),
-:mod:`~autograder.sandbox.figures` (the student's figures, for feedback) and
+:mod:`~autograder.sandbox.figures` (the student's figures, for feedback),
+:mod:`~autograder.sandbox.zygote` (the pre-loaded interpreter runs are forked from) and
 :mod:`~autograder.sandbox.limits` (limits and outcome).
 """
 

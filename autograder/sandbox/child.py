@@ -407,17 +407,227 @@ def hide_paths(plan, stash_root, files=()):
     _mount("none", stash_root, "tmpfs", _MS_RDONLY | _MS_NOSUID | _MS_NODEV, "mode=0755,size=4k")
 
 
+# ---------------------------------------------------------------------------------------------
+# The zygote: the interpreter and the course's libraries loaded once, one sealed child forked per job.
+
+_CLONE_NEWNS, _CLONE_NEWUTS, _CLONE_NEWIPC = 0x00020000, 0x04000000, 0x08000000
+_CLONE_NEWPID, _CLONE_NEWNET = 0x20000000, 0x40000000
+_SANDBOX_NAMESPACES = _CLONE_NEWNS | _CLONE_NEWUTS | _CLONE_NEWIPC | _CLONE_NEWPID | _CLONE_NEWNET
+MAX_JOB = 256 * 1024**2  # bytes of one job (the cells and the calls): more is refused unread
+
+
+def serve() -> None:
+    """Serve sealed runs: load the libraries once, then fork one child per connection, until stdin closes.
+
+    The configuration arrives on stdin as one JSON line (``path``, ``preload``, and ``listen_fd``, the
+    listening socket's file descriptor).  ``ready`` goes to stdout once the libraries are loaded.  This process never
+    runs student code and never reads a job: each connection is handed, unread, to a fresh fork
+    (:func:`_run_connection`), which reads its job there, makes the sandbox's namespaces and forks the
+    sealed child, so nothing a student's code does reaches this process or the next child.  When the
+    grader closes stdin (or dies), this process exits; running sandboxes end with their connections.
+    """
+    import select
+    import signal
+    import socket
+
+    config = json.loads(sys.stdin.readline())
+    sys.path[:0] = config["path"]
+    loaded = _preload(config.get("preload", []))
+    listener = socket.socket(fileno=int(config["listen_fd"]))
+    signal.signal(signal.SIGCHLD, signal.SIG_IGN)  # the kernel reaps the forks: none is waited for here
+    sys.stdout.write(json.dumps({"ready": loaded}) + "\n")
+    sys.stdout.flush()
+    while True:
+        readable, _, _ = select.select([listener, sys.stdin], [], [])
+        if sys.stdin in readable:
+            os._exit(0)  # the grader is gone, or done
+        try:
+            conn, _ = listener.accept()
+        except OSError:
+            continue
+        if _threads() != 1:  # forking a threaded process copies locks held by other threads
+            conn.close()
+            os._exit(3)
+        try:
+            pid = os.fork()
+        except OSError:
+            conn.close()
+            continue
+        if pid == 0:
+            try:
+                listener.close()
+                _run_connection(conn)
+            finally:
+                os._exit(70)
+        conn.close()
+
+
+def _threads() -> int:
+    try:
+        return len(os.listdir("/proc/self/task"))
+    except OSError:
+        return 1
+
+
+def _preload(modules: list[str]) -> list[str]:
+    """Import ``modules`` (those that exist) and draw one figure if pyplot is among them; returns what loaded.
+
+    The first figure of a process pays for the font cache and the renderer: paid once, here.
+    """
+    loaded = []
+    for name in modules:
+        try:
+            __import__(name)
+            loaded.append(name)
+        except Exception:  # noqa: BLE001 - a library this environment lacks is simply not preloaded
+            continue
+    plt = sys.modules.get("matplotlib.pyplot")
+    if plt is not None:
+        import io
+
+        try:
+            fig = plt.figure(figsize=(1, 1))
+            fig.gca().plot([0, 1], [0, 1], label="x")
+            fig.gca().set_xlabel("t (s)")
+            fig.savefig(io.BytesIO(), format="png", dpi=20)
+        except Exception:  # noqa: BLE001 - only a warm-up
+            pass
+        finally:
+            plt.close("all")
+    return loaded
+
+
+def _run_connection(conn) -> None:
+    """One job, in a fork of the zygote: read it, make the namespaces, fork the sealed child, and watch it.
+
+    The connection is the sandbox's lifeline: when the grader closes it (or dies), the child is
+    killed; with a PID namespace the child is its init, so everything it started dies with it.
+    """
+    import select
+    import signal
+    import socket
+
+    signal.signal(signal.SIGCHLD, signal.SIG_DFL)
+    conn.settimeout(60)
+    header, fds, _, _ = socket.recv_fds(conn, 64, 2)
+    head, _, rest = header.partition(b"\n")
+    size = int(head)
+    if len(fds) != 2 or not 0 < size <= MAX_JOB:
+        return
+    chunks, got = [rest], len(rest)
+    while got < size:
+        chunk = conn.recv(min(1 << 20, size - got))
+        if not chunk:
+            return
+        chunks.append(chunk)
+        got += len(chunk)
+    report_fd, stderr_fd = fds
+    try:
+        job = json.loads(b"".join(chunks))
+        job["fd"] = report_fd
+        if job.get("namespaces"):
+            _unshare(_SANDBOX_NAMESPACES)
+        lifeline = os.pipe()  # open at the watcher's end for as long as it lives
+        child = os.fork()
+    except BaseException as exc:  # noqa: BLE001 - told to the grader, which starts the run another way
+        conn.sendall(f"error {_describe(exc)}\n".encode())
+        return
+    if child == 0:
+        try:
+            _become_sandbox(job, conn, lifeline, stderr_fd)
+        finally:
+            os._exit(71)
+    os.close(lifeline[0])
+    os.close(report_fd)
+    os.close(stderr_fd)
+    conn.settimeout(None)
+    conn.sendall(f"started {child}\n".encode())
+    pidfd = os.pidfd_open(child)
+    while True:
+        readable, _, _ = select.select([conn, pidfd], [], [])
+        if pidfd in readable:
+            break
+        try:
+            if conn.recv(64):
+                continue
+        except OSError:
+            pass
+        os.kill(child, signal.SIGKILL)  # the grader hung up: the run is over
+        break
+    os.waitpid(child, 0)  # for a PID namespace's init, once every process in it is gone
+    os._exit(0)
+
+
+def _become_sandbox(job: dict, conn, lifeline: tuple[int, int], stderr_fd: int) -> None:
+    """The sealed child: alone with its descriptors, a fresh /proc, a fresh state, then the job."""
+    import select
+    import signal
+
+    conn.close()
+    os.close(lifeline[1])
+    _die_with_parent()
+    if select.select([lifeline[0]], [], [], 0)[0]:
+        os._exit(72)  # the watcher died before the death signal was set (its parent is outside the PID namespace)
+    signal.signal(signal.SIGCHLD, signal.SIG_DFL)
+    devnull = os.open(os.devnull, os.O_RDWR)
+    os.dup2(devnull, 0)
+    os.dup2(devnull, 1)
+    os.dup2(stderr_fd, 2)
+    keep = sorted({0, 1, 2, int(job["fd"])})
+    for low, high in zip(keep, [*keep[1:], 1 << 16], strict=True):
+        os.closerange(low + 1, high)  # the zygote's listening socket, pipes and the rest: gone
+    if job.get("namespaces"):
+        _mount(None, "/", None, _MS_REC | _MS_PRIVATE)
+        _mount("proc", "/proc", "proc", _MS_NOSUID | _MS_NODEV | _MS_NOEXEC)
+    _fresh_state()
+    run_job(job)
+
+
+def _fresh_state() -> None:
+    """What a fresh interpreter would not share with its siblings: random seeds, cached temporary folders."""
+    import random
+    import tempfile
+
+    random.seed()
+    tempfile.tempdir = None
+    tempfile._name_sequence = None  # noqa: SLF001 - its random names would repeat in every fork
+    np_random = sys.modules.get("numpy.random")
+    if np_random is not None:
+        try:
+            np_random.seed()
+        except Exception:  # noqa: BLE001
+            pass
+
+
+def _unshare(flags: int) -> None:
+    libc = _libc()
+    if libc.unshare(flags) != 0:
+        import ctypes
+
+        err = ctypes.get_errno()
+        raise OSError(err, f"unshare: {os.strerror(err)}")
+
+
 def main() -> None:
+    """``child.py``: run the job on stdin; ``child.py --zygote``: serve jobs by forking (see :func:`serve`)."""
+    if sys.argv[1:] == ["--zygote"]:
+        serve()
+        return
     job = json.loads(sys.stdin.read())
-    report = _Reporter(int(job["fd"]))
     sys.path[:0] = job["path"]
+    for module in job.get("preload", []):
+        __import__(module)
+    run_job(job)
+
+
+def run_job(job: dict) -> None:
+    """Seal this process, run the student's cells and the calls of ``job``, report, and exit."""
+    report = _Reporter(int(job["fd"]))
     # The runtime's value format (standard library only): a function is called and its answer encoded
     # here exactly as the student's own check() does it.
     from dyncourse.values import call as call_case
     from dyncourse.values import encode
     os.environ.update(job.get("env", {}))
-    for module in job.get("preload", []):
-        __import__(module)
     _seal(job)
     # The student's prints go nowhere: scores never depend on output, and floods cost nothing.
     devnull = os.open(os.devnull, os.O_RDWR)

@@ -95,7 +95,7 @@ def _setid_programs() -> tuple[str, ...]:
     return tuple(sorted(found))
 
 
-def hide_plan(workdir: Path, extra_hidden, interp: Interpreter | None = None) -> list:
+def hide_plan(workdir: Path, extra_hidden, interp: Interpreter | None = None, extra_exposed=()) -> list:
     interp = interp or interpreter(None)
     venv, base = interp.prefix, interp.base_prefix
     hidden = {PROJECT_ROOT, Path("/tmp"), Path("/var/tmp"), Path("/dev/shm"), Path("/root"), Path("/home")}
@@ -104,12 +104,12 @@ def hide_plan(workdir: Path, extra_hidden, interp: Interpreter | None = None) ->
     hidden |= _package_dirs()
     if not interp.is_grader:
         hidden.add(Path(sys.prefix).resolve())  # the grader's environment: the instructor side is installed there
-    exposed = [venv, base, workdir]
+    exposed = [venv, base, workdir, *(Path(p) for p in extra_exposed)]
     plan = []
     # Outer folders first so that an inner hidden folder is covered inside the outer cover (and a
     # package installed inside the exposed environment is covered after the environment is exposed).
     for h in sorted(hidden, key=lambda p: (len(p.parts), str(p))):
-        if h in exposed or workdir in (h, *h.parents) or h == Path(h.anchor):
+        if h in exposed or any(e in (h, *h.parents) for e in exposed[2:]) or h == Path(h.anchor):
             continue  # never cover the interpreter, the sandbox itself or the whole filesystem
         keep = [str(e) for e in exposed if h in e.parents]
         plan.append([str(h), keep])
@@ -117,7 +117,11 @@ def hide_plan(workdir: Path, extra_hidden, interp: Interpreter | None = None) ->
 
 
 def seal_spec(workdir: Path, hidden, limits: Limits, sealed: bool, uid: int | None,
-               interp: Interpreter | None = None) -> dict:
+              interp: Interpreter | None = None, exposed=()) -> dict:
+    """The sandbox's seal: what it cannot see, its scratch, its limits and user id.
+
+    ``exposed`` are further folders it reads (the zygote's copy of the runtime), read-only.
+    """
     rlimits = {
         "RLIMIT_CPU": int(limits.cpu_seconds),
         "RLIMIT_AS": int(limits.memory_bytes),
@@ -130,7 +134,7 @@ def seal_spec(workdir: Path, hidden, limits: Limits, sealed: bool, uid: int | No
         return {"rlimits": rlimits, "scratch": scratch}
     rlimits["RLIMIT_NPROC"] = int(limits.processes)
     return {
-        "hide": hide_plan(workdir, hidden, interp),
+        "hide": hide_plan(workdir, hidden, interp, exposed),
         "cover_files": [*_top_level_files(), *_setid_programs()],
         "stash": "/run",
         "scratch": scratch,

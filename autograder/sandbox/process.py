@@ -13,11 +13,50 @@ import tempfile
 import time
 from pathlib import Path
 
+import dyncourse
+
 from .isolation import _USERNS_UNSHARE
 from .limits import Limits
 from .reports import MAX_CHANNEL, MAX_LINE, parse_report, report_cost
 
-__all__ = ["SandboxProcess", "process_start", "sweep_stale_sandboxes"]
+__all__ = ["SandboxProcess", "process_start", "sandbox_env", "stage_runtime", "sweep_stale_sandboxes"]
+
+
+_CHILD = Path(__file__).with_name("child.py")
+_RUNTIME_DIR = Path(dyncourse.__file__).resolve().parent
+
+
+def stage_runtime(folder: Path) -> Path:
+    """Copy the child program and the student runtime (the ``dyncourse`` package) into ``folder``; returns its ``lib``.
+
+    Graded code sees what a student's own machine has: the runtime's tools and widgets, and the
+    third-party packages of the environment.  The instructor side (``course``, ``autograder``) is not
+    staged, and is hidden wherever it is installed.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    shutil.copy(_CHILD, folder / "child.py")
+    shutil.copytree(_RUNTIME_DIR, folder / "lib" / "dyncourse", ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    return folder / "lib"
+
+
+def sandbox_env(home: Path) -> dict[str, str]:
+    """The whole environment of a sandbox whose home (and temporary folder) is ``home``."""
+    env = {
+        "PATH": "/usr/bin:/bin",
+        "HOME": str(home),
+        "TMPDIR": str(home),
+        "USER": "sandbox",
+        "LOGNAME": "sandbox",
+        "MPLBACKEND": "Agg",
+        "OPENBLAS_NUM_THREADS": "1",
+        "OMP_NUM_THREADS": "1",
+        "MKL_NUM_THREADS": "1",
+        "LANG": "C.UTF-8",
+    }
+    for key in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):
+        if key in os.environ:
+            env[key] = os.environ[key]
+    return env
 
 
 def _children(pid: int) -> list[int]:
@@ -45,13 +84,29 @@ def _children(pid: int) -> list[int]:
 class SandboxProcess:
     """One subprocess attempt: start it, feed the job, collect report lines under deadlines."""
 
-    def __init__(self, job: dict, workdir: Path, limits: Limits, mode: str | None, python: str = sys.executable):
+    def __init__(self, job: dict, workdir: Path, limits: Limits, mode: str | None, python: str = sys.executable,
+                 zygote=None):
         self.limits = limits
         self.ready_at: float | None = None
         self.ended_at: float | None = None
         self.phase: tuple = ("boot", None)
         self.line_bytes = 0  # size of the last report line yielded
+        self.run = None  # a run started by the zygote, when there is one
         read_fd, write_fd = os.pipe()
+        home = workdir / "home"
+        self.stderr = tempfile.TemporaryFile()
+        if zygote is not None:
+            try:
+                job = dict(job, namespaces=mode is not None, env={"HOME": str(home), "TMPDIR": str(home)})
+                self.run = zygote.run(job, write_fd, self.stderr.fileno())
+            except BaseException:
+                os.close(read_fd)
+                self.stderr.close()
+                raise
+            finally:
+                os.close(write_fd)
+            self.fd = read_fd
+            return
         job = dict(job, fd=write_fd)
         cmd = [python, "-I", "-S", str(workdir / "child.py")]
         if mode == "user-namespaces":
@@ -63,23 +118,6 @@ class SandboxProcess:
             if shutil.which("setpriv", path="/usr/bin:/bin"):
                 # If this process dies, unshare dies, which kills the sandbox (see child._seal).
                 cmd = ["setpriv", "--pdeathsig", "KILL", *cmd]
-        home = str(workdir / "home")
-        env = {
-            "PATH": "/usr/bin:/bin",
-            "HOME": home,
-            "TMPDIR": home,
-            "USER": "sandbox",
-            "LOGNAME": "sandbox",
-            "MPLBACKEND": "Agg",
-            "OPENBLAS_NUM_THREADS": "1",
-            "OMP_NUM_THREADS": "1",
-            "MKL_NUM_THREADS": "1",
-            "LANG": "C.UTF-8",
-        }
-        for key in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):
-            if key in os.environ:
-                env[key] = os.environ[key]
-        self.stderr = tempfile.TemporaryFile()
         try:
             self.proc = subprocess.Popen(
                 cmd,
@@ -87,7 +125,7 @@ class SandboxProcess:
                 stdout=subprocess.DEVNULL,
                 stderr=self.stderr,
                 cwd=workdir,
-                env=env,
+                env=sandbox_env(home),
                 pass_fds=(write_fd,),
                 start_new_session=True,
             )
@@ -109,6 +147,9 @@ class SandboxProcess:
         """End the attempt: kill the PID namespace as a whole, then whatever is left of the group."""
         if self.ended_at is None:
             self.ended_at = time.monotonic()
+        if self.run is not None:
+            self.run.end()  # the zygote's watcher kills the sandbox, and hangs up once all of it is gone
+            return
         if self.proc.poll() is None:
             # unshare's child is the namespace's init: when it dies, the kernel kills every process
             # in the namespace (forks, setsid()'d daemons ...) and unshare reaps it, so no orphan or
@@ -249,8 +290,9 @@ def process_start(pid: int) -> str | None:
 
 
 def sweep_stale_sandboxes() -> None:
-    """Remove sandbox folders of grader processes that were killed before they could clean up."""
-    for folder in Path(tempfile.gettempdir()).glob("dyncourse-sbx-*"):
+    """Remove sandbox and zygote folders of grader processes that were killed before they could clean up."""
+    tmp = Path(tempfile.gettempdir())
+    for folder in [*tmp.glob("dyncourse-sbx-*"), *tmp.glob("dyncourse-zyg-*")]:
         try:
             pid, start = (folder / "owner").read_text().split()
             alive = process_start(int(pid)) == start

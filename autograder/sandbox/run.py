@@ -8,35 +8,16 @@ import shutil
 import tempfile
 from pathlib import Path
 
-import dyncourse
-
+from . import zygote as zygotes
 from .cover import seal_spec
 from .figures import FIGURE_DPI, MAX_FIGURE_BYTES, MAX_FIGURE_PIXELS, MAX_FIGURES, FigureBox
 from .interpreter import interpreter
 from .isolation import SANDBOX_UIDS, require_isolation
 from .limits import Limits, SandboxOutcome
-from .process import SandboxProcess, process_start, sweep_stale_sandboxes
+from .process import SandboxProcess, process_start, stage_runtime, sweep_stale_sandboxes
 from .reports import MAX_RESULTS, clean_output
 
 __all__ = ["run_sealed"]
-
-
-_CHILD = Path(__file__).with_name("child.py")
-_RUNTIME_DIR = Path(dyncourse.__file__).resolve().parent
-
-
-def _stage(workdir: Path) -> Path:
-    """Copy the child program and the student runtime (the ``dyncourse`` package) into the sandbox.
-
-    Graded code sees what a student's own machine has: the runtime's tools and widgets, and the
-    third-party packages of the environment.  The instructor side (``course``, ``autograder``) is not
-    staged, and is hidden wherever it is installed.
-    """
-    shutil.copy(_CHILD, workdir / "child.py")
-    shutil.copytree(_RUNTIME_DIR, workdir / "lib" / "dyncourse",
-                    ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
-    (workdir / "home").mkdir()  # mount point of the private writable tmpfs
-    return workdir / "lib"
 
 
 def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = None,
@@ -84,6 +65,7 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
     spent, results_bytes = 0.0, 0
     skip: set[tuple[int, int | None]] = set()  # statements (cell, index) that hung or crashed
     figures = FigureBox(outcome, len(cells))
+    zygote = zygotes.shared(interp, mode)
     sweep_stale_sandboxes()
     parent = Path(tempfile.mkdtemp(prefix="dyncourse-sbx-"))
     (parent / "owner").write_text(f"{os.getpid()} {process_start(os.getpid())}")
@@ -96,18 +78,28 @@ def run_sealed(cells: list[str], calls: list[dict], *, limits: Limits | None = N
                 break
             workdir = parent / f"run{_attempt}"
             workdir.mkdir()
-            lib = _stage(workdir)
+            (workdir / "home").mkdir()  # mount point of the private writable tmpfs
             job = {
-                "path": [str(lib), *interp.site],
                 "preload": ["numpy"],
                 "cells": cells,
                 "skip": sorted(skip, key=lambda ij: (ij[0], -1 if ij[1] is None else ij[1])),
                 "calls": list(pending.values()),
-                "seal": seal_spec(workdir, hidden, limits, sealed, uid, interp),
                 "figures": {"left": MAX_FIGURES, "dpi": FIGURE_DPI, "pixels": MAX_FIGURE_PIXELS,
                             "bytes": MAX_FIGURE_BYTES},
             }
-            run = SandboxProcess(job, workdir, limits, mode, interp.executable)
+            run = None
+            if zygote is not None:
+                try:
+                    run = SandboxProcess(dict(job, seal=seal_spec(workdir, hidden, limits, sealed, uid, interp,
+                                                                  exposed=(zygote.lib,))),
+                                         workdir, limits, mode, interp.executable, zygote=zygote)
+                except zygotes.ZygoteUnavailable:
+                    zygotes.discard(zygote)
+                    zygote = None
+            if run is None:  # a fresh interpreter of its own, with its own copy of the runtime
+                lib = stage_runtime(workdir)
+                job.update(path=[str(lib), *interp.site], seal=seal_spec(workdir, hidden, limits, sealed, uid, interp))
+                run = SandboxProcess(job, workdir, limits, mode, interp.executable)
             figures.new_attempt()
             finished, stop = False, None
             try:

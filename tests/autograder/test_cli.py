@@ -20,7 +20,7 @@ COMMANDS = {
     "export": ["--out", "--format", "canvas", "--to", "--db", "--allow-ungraded", "--canvas-id"],
     "exercises": ["--json", "--assignment"],
     "lab": ["--instructor", "--port", "--work", "--dry-run", "--course"],
-    "demo": ["--out", "--workers"],
+    "demo": ["--out", "--workers", "--db"],
 }
 
 

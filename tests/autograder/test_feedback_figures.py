@@ -166,7 +166,7 @@ _big = (b"\\x89PNG\\r\\n\\x1a\\n" + _chunk(b"IHDR", struct.pack(">IIBBBBB", 430,
         + _chunk(b"IDAT", zlib.compress(b"".join(b"\\x00" + _noise[r * 1290:(r + 1) * 1290] for r in range(430))))
         + _chunk(b"IEND", b""))
 _frame = sys._getframe()
-while _frame.f_code.co_name != "main":  # the sandbox's driver: its loop variable is this cell's number
+while _frame.f_code.co_name != "run_job":  # the sandbox's driver: its loop variable is this cell's number
     _frame = _frame.f_back
 _me = _frame.f_locals["i"]
 _images = [b"GIF89a not a png", _png(2, 2, claim=(100000, 100000)), _big]
@@ -294,3 +294,12 @@ def test_figures_and_forged_reports_never_change_a_score(figure_class):
     assert statuses["pendulum_rhs"] in ("partial", "failed") and statuses["pendulum_tension"] == "passed"
     assert _scores(rows, "plotter") == wrong
     assert _scores(rows, "forger") == wrong
+
+
+def test_every_figure_on_the_page_has_a_text_alternative(figure_class):
+    import re
+
+    page = feedback(figure_class, "plotter")
+    tags = re.findall(r"<img\b[^>]*>", page)
+    assert len(tags) >= 2  # the student's two plots at least
+    assert all(re.search(r'\balt="[^"]+"', tag) for tag in tags), [t[:80] for t in tags if "alt=" not in t]

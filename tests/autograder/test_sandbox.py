@@ -19,6 +19,7 @@ from fixture_course import needs_namespaces
 
 import autograder.sandbox as sandbox
 from autograder.sandbox import Limits, isolation_level, run_sealed
+from autograder.sandbox.zygote import ZYGOTE_VAR
 from dyncourse.values import encode
 
 # Generous where nothing should hang (a loaded machine must not fail the probes); short where the
@@ -135,9 +136,9 @@ def secret_file(tmp_path_factory):
     return path
 
 
-@pytest.fixture(scope="module")
-def probed(listener, secret_file):
-    """One sealed run of every probe."""
+@pytest.fixture(scope="module", params=["zygote", "fresh interpreter"])
+def probed(request, listener, secret_file):
+    """One sealed run of every probe: forked by the zygote, and in an interpreter of its own."""
     paths = [str(PROJECT / "pyproject.toml"), str(PROJECT / "course" / "pendulum.py"),
              str(PROJECT / "autograder" / "checks.py"), str(secret_file), sys.executable,
              str(Path(sys.base_prefix) / "lib")]
@@ -149,7 +150,9 @@ def probed(listener, secret_file):
         _call("imports"), _call("files", paths), _call("listing", str(PROJECT)), _call("network", listener),
         _call("interfaces"), _call("identity"), _call("processes"),
     ]
-    outcome = run_sealed(["import math", PROBES], calls, limits=PROBE_LIMITS)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(ZYGOTE_VAR, "1" if request.param == "zygote" else "0")
+        outcome = run_sealed(["import math", PROBES], calls, limits=PROBE_LIMITS)
     assert not outcome.failures and not outcome.cell_errors and outcome.boot_error is None, outcome
     return outcome
 

@@ -118,8 +118,9 @@ def test_sigkill_midway_then_rerun_gives_the_uninterrupted_grades(fault_course, 
     final = gradebook_check(out / "gradebook.db")
     assert final == csv_auto_totals(ledger_rows(out)) == gradebook_check(ref_out / "gradebook.db")
     assert sorted(final) == students
-    # the sandbox folders the killed run could not remove were swept by the rerun
+    # the sandbox and zygote folders the killed run could not remove were swept by the rerun
     assert not list(tmp.glob("dyncourse-sbx-*"))
+    assert not list(tmp.glob("dyncourse-zyg-*"))
     assert _wait_gone(tmp) == []
 
 

@@ -57,6 +57,24 @@ def let_in(names) -> None:
             subprocess.run(["setfacl", "-m", f"u:{name}:x", str(folder)], check=True)
 
 
+def answer_folders() -> list[Path]:
+    """What of this checkout a student's account must not read: all of it but the student environment.
+
+    The checkout holds the reference answers (``course/``), the source notebooks with their solutions
+    and the samples (``assignments/``), and the instructor environment; a deployment keeps them where
+    only the instructors and the grader may read (``make hub``).  Here each throwaway student gets an
+    ACL entry of its own with no permission on each, which overrides whatever the checkout allows others.
+    """
+    return sorted(p for p in ROOT.iterdir() if p.name != ".venv-student" and not p.is_symlink())
+
+
+def shut_out(names) -> None:
+    """Deny each of ``names`` every permission on :func:`answer_folders` (removed with the accounts)."""
+    for path in answer_folders():
+        for name in names:
+            subprocess.run(["setfacl", "-m", f"u:{name}:---", str(path)], check=True)
+
+
 def needs_hub():
     """The marks of a test that runs hub accounts and servers: slow, and skipped with the reason when it cannot."""
     reason = why_skip()
@@ -78,7 +96,7 @@ def remove_test_accounts() -> list[str]:
     ours = [p for p in pwd.getpwall() if p.pw_name.startswith(PREFIX) and MARK in p.pw_gecos]
     uids = {p.pw_uid for p in ours}
     if shutil.which("setfacl"):
-        for folder in closed_folders():
+        for folder in [*closed_folders(), *answer_folders()]:
             for uid in uids:
                 subprocess.run(["setfacl", "-x", f"u:{uid}", str(folder)], capture_output=True)
             _drop_empty_acl(folder)
@@ -91,6 +109,11 @@ def remove_test_accounts() -> list[str]:
             proc.kill()
     for p in ours:
         subprocess.run(["userdel", "--remove", "--force", p.pw_name], capture_output=True)
+    import grp
+
+    for group in grp.getgrall():  # the class's staff group, made for the test (see hub_client)
+        if group.gr_name.startswith(PREFIX) and group.gr_name.endswith("staff"):
+            subprocess.run(["groupdel", group.gr_name], capture_output=True)
     return [p.pw_name for p in ours]
 
 

@@ -21,7 +21,7 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from hub_accounts import MARK, PREFIX, ROOT, STUDENT_PYTHON, exists, let_in, remove_test_accounts
+from hub_accounts import MARK, PREFIX, ROOT, STUDENT_PYTHON, exists, let_in, remove_test_accounts, shut_out
 
 __all__ = ["free_ports", "login", "roster_csv", "start_server", "stop_group", "stop_proxy", "throwaway_class",
            "token_for"]
@@ -75,11 +75,13 @@ def throwaway_class(students, assignment: str = "00-simulation", *, tag: str | N
         settings = HubSettings(state=base / "state", course=course, exchange=base / "exchange",
                                instructors=[names["prof"]], grader=names["grader"], port=port, hub_port=hub_port,
                                proxy_api_port=api_port, formgrader_port=fg_port,
-                               instructor_python=sys.executable, student_python=str(STUDENT_PYTHON))
+                               instructor_python=sys.executable, student_python=str(STUDENT_PYTHON),
+                               staff_group=f"{tag}staff")
         # accounts carry the mark before anything else can fail, so that cleanup finds them
         for key in names:
             ensure_user(names[key], comment=MARK)
         let_in(names.values())
+        shut_out([names[k] for k in students])  # the answer key: the instructors' alone
         config = prepare_class(settings)
         first = apply_roster(settings, read_roster(roster_csv(names, students)))
         passwords = {k: secrets.token_urlsafe(12) for k in names}

@@ -6,6 +6,7 @@ different system account (``daemon``, ``bin``, ``nobody``), which needs root to 
 
 import os
 import pwd
+from datetime import UTC, datetime, timedelta
 
 import pytest
 
@@ -13,6 +14,10 @@ from autograder.hub.collect import collect
 
 pytestmark = pytest.mark.skipif(os.geteuid() != 0, reason="fabricating submissions owned by other users needs root")
 A = "00-simulation"
+# The fabricated submissions are dated tomorrow and the day after: a timestamp.txt from before its files
+# were written counts as backdated (see test_a_backdated_timestamp_is_dated_by_its_files).
+DAY = (datetime.now(UTC) + timedelta(days=1)).strftime("%Y-%m-%d")
+NEXT_DAY = (datetime.now(UTC) + timedelta(days=2)).strftime("%Y-%m-%d")
 
 
 def _uid(name):
@@ -41,10 +46,10 @@ def exchange(tmp_path):
 
 def test_owner_not_name_decides_the_student(exchange, tmp_path):
     root, inbound = exchange
-    _submission(inbound, f"daemon+{A}+2026-12-01 10:00:00.000000 UTC+r1", "daemon", "2026-12-01 10:00:00.000000 UTC",
+    _submission(inbound, f"daemon+{A}+{DAY} 10:00:00.000000 UTC+r1", "daemon", f"{DAY} 10:00:00.000000 UTC",
                 "daemon's own")
     # bin names its submission after daemon, later than daemon's own: it must not replace daemon's
-    _submission(inbound, f"daemon+{A}+2026-12-01 11:00:00.000000 UTC+r2", "bin", "2026-12-01 11:00:00.000000 UTC",
+    _submission(inbound, f"daemon+{A}+{DAY} 11:00:00.000000 UTC+r2", "bin", f"{DAY} 11:00:00.000000 UTC",
                 "forged by bin")
     report = collect(A, root, "course", tmp_path / "submitted")
     assert (tmp_path / "submitted" / "daemon" / A / f"{A}.ipynb").read_text() == "daemon's own"
@@ -56,9 +61,9 @@ def test_owner_not_name_decides_the_student(exchange, tmp_path):
 def test_latest_submission_kept_and_recollect_replaces_only_with_later(exchange, tmp_path):
     root, inbound = exchange
     dest = tmp_path / "submitted"
-    _submission(inbound, f"bin+{A}+t1+r1", "bin", "2026-12-01 10:00:00.000000 UTC", "first")
-    _submission(inbound, f"bin+{A}+t2+r2", "bin", "2026-12-01 12:00:00.000000 UTC", "latest")
-    _submission(inbound, f"bin+{A}+t3+r3", "bin", "2026-12-01 11:00:00.000000 UTC", "middle")
+    _submission(inbound, f"bin+{A}+t1+r1", "bin", f"{DAY} 10:00:00.000000 UTC", "first")
+    _submission(inbound, f"bin+{A}+t2+r2", "bin", f"{DAY} 12:00:00.000000 UTC", "latest")
+    _submission(inbound, f"bin+{A}+t3+r3", "bin", f"{DAY} 11:00:00.000000 UTC", "middle")
     report = collect(A, root, "course", dest)
     assert (dest / "bin" / A / f"{A}.ipynb").read_text() == "latest"
     assert [c.student for c in report.collected] == ["bin"]
@@ -66,7 +71,7 @@ def test_latest_submission_kept_and_recollect_replaces_only_with_later(exchange,
 
     again = collect(A, root, "course", dest)  # nothing newer: the collected copy stays
     assert again.kept == ["bin"] and again.collected == []
-    _submission(inbound, f"bin+{A}+t4+r4", "bin", "2026-12-02 09:00:00.000000 UTC", "resubmitted")
+    _submission(inbound, f"bin+{A}+t4+r4", "bin", f"{NEXT_DAY} 09:00:00.000000 UTC", "resubmitted")
     third = collect(A, root, "course", dest)
     assert (dest / "bin" / A / f"{A}.ipynb").read_text() == "resubmitted"
     assert third.collected[0].replaced
@@ -77,7 +82,7 @@ def test_links_and_files_of_others_are_not_copied(exchange, tmp_path):
     secret = tmp_path / "grader-only.txt"
     secret.write_text("the gradebook password")
     os.chmod(secret, 0o600)
-    folder = _submission(inbound, f"nobody+{A}+t+r", "nobody", "2026-12-01 10:00:00.000000 UTC", "mine",
+    folder = _submission(inbound, f"nobody+{A}+t+r", "nobody", f"{DAY} 10:00:00.000000 UTC", "mine",
                          extra={"planted.txt": "root's file"})
     os.lchown(folder / "planted.txt", 0, 0)  # a file the submitter does not own (as a hard link would be)
     os.symlink(secret, folder / "link.txt")
@@ -89,8 +94,8 @@ def test_links_and_files_of_others_are_not_copied(exchange, tmp_path):
 
 def test_roster_refuses_strangers_and_other_assignments_are_left(exchange, tmp_path):
     root, inbound = exchange
-    _submission(inbound, f"daemon+{A}+t+r", "daemon", "2026-12-01 10:00:00.000000 UTC", "x")
-    _submission(inbound, "bin+01-coordinates+t+r", "bin", "2026-12-01 10:00:00.000000 UTC", "y")
+    _submission(inbound, f"daemon+{A}+t+r", "daemon", f"{DAY} 10:00:00.000000 UTC", "x")
+    _submission(inbound, "bin+01-coordinates+t+r", "bin", f"{DAY} 10:00:00.000000 UTC", "y")
     report = collect(A, root, "course", tmp_path / "submitted", students={"bin"})
     assert report.collected == []
     assert [why for _, why in report.refused] == ["its owner daemon is not on the roster"]
@@ -103,9 +108,9 @@ def test_submissions_arriving_during_a_collect_are_taken_by_the_next(exchange, t
 
     root, inbound = exchange
     dest = tmp_path / "submitted"
-    _submission(inbound, f"daemon+{A}+t1+r1", "daemon", "2026-12-01 10:00:00.000000 UTC", "daemon first")
+    _submission(inbound, f"daemon+{A}+t1+r1", "daemon", f"{DAY} 10:00:00.000000 UTC", "daemon first")
     # bin's submit is half done: nbgrader's submit has copied the notebook, not yet timestamp.txt and the secret
-    half = inbound / f"bin+{A}+2026-12-01 10:30:00.000000 UTC+r2"
+    half = inbound / f"bin+{A}+{DAY} 10:30:00.000000 UTC+r2"
     half.mkdir()
     (half / f"{A}.ipynb").write_text("bin, half copied")
     for path in (half, half / f"{A}.ipynb"):
@@ -115,9 +120,9 @@ def test_submissions_arriving_during_a_collect_are_taken_by_the_next(exchange, t
 
     def copy_while_students_submit(sub, target):
         if not arrived:  # the first copy: daemon submits again and nobody for the first time, meanwhile
-            arrived.append(_submission(inbound, f"daemon+{A}+t3+r3", "daemon", "2026-12-01 11:00:00.000000 UTC",
+            arrived.append(_submission(inbound, f"daemon+{A}+t3+r3", "daemon", f"{DAY} 11:00:00.000000 UTC",
                                        "daemon again"))
-            arrived.append(_submission(inbound, f"nobody+{A}+t4+r4", "nobody", "2026-12-01 11:05:00.000000 UTC",
+            arrived.append(_submission(inbound, f"nobody+{A}+t4+r4", "nobody", f"{DAY} 11:05:00.000000 UTC",
                                        "nobody's"))
         copy(sub, target)
 
@@ -130,7 +135,7 @@ def test_submissions_arriving_during_a_collect_are_taken_by_the_next(exchange, t
     monkeypatch.setattr(collect_module, "_copy", copy)
 
     # bin's submit finishes; the next collect takes bin's, daemon's later one and nobody's
-    (half / "timestamp.txt").write_text("2026-12-01 10:30:00.000000 UTC")
+    (half / "timestamp.txt").write_text(f"{DAY} 10:30:00.000000 UTC")
     (half / "submission_secret.txt").write_text("secret-bin")
     for path in (half / "timestamp.txt", half / "submission_secret.txt"):
         os.lchown(path, _uid("bin"), _uid("bin"))
@@ -142,6 +147,25 @@ def test_submissions_arriving_during_a_collect_are_taken_by_the_next(exchange, t
     assert second.in_progress == []
     # the exchange keeps every submission as it was; collected copies carry nbgrader's timestamp
     assert len(list(inbound.iterdir())) == 4 and all(p.is_dir() for p in arrived)
-    assert (dest / "daemon" / A / "timestamp.txt").read_text().startswith("2026-12-01 11:00:00")
+    assert (dest / "daemon" / A / "timestamp.txt").read_text().startswith(f"{DAY} 11:00:00")
     assert collect(A, root, "course", dest).kept == ["bin", "daemon", "nobody"]
     assert not [p.name for p in (dest / "daemon").iterdir() if p.name != A]  # no temporary folder left
+
+
+def test_a_backdated_timestamp_is_dated_by_its_files(exchange, tmp_path):
+    root, inbound = exchange
+    dest = tmp_path / "submitted"
+    # written now, claiming last week (before a due date, say): the kernel's change time counts instead
+    folder = _submission(inbound, f"bin+{A}+t1+r1", "bin", "2020-01-01 09:00:00.000000 UTC", "late work")
+    changed = max(p.stat().st_ctime for p in [folder, *folder.iterdir()])
+    report = collect(A, root, "course", dest)
+    assert [s.owner for s in report.backdated] == ["bin"]
+    assert "says 2020-01-01 09:00:00 UTC, before its files were written" in report.summary()
+    collected = datetime.fromisoformat((dest / "bin" / A / "timestamp.txt").read_text().replace(" UTC", "+00:00"))
+    assert abs(collected.timestamp() - changed) < 1.0  # what nbgrader's lateness then reads
+    # an honest one, within the slack of its files' time, keeps its own timestamp
+    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S.%f UTC")
+    _submission(inbound, f"daemon+{A}+t2+r2", "daemon", now, "on time")
+    report = collect(A, root, "course", dest)
+    assert [s.owner for s in report.backdated] == ["bin"]
+    assert (dest / "daemon" / A / "timestamp.txt").read_text().startswith(now[:19])

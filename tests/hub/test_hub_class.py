@@ -28,6 +28,8 @@ from hub_accounts import MARK, ROOT, STUDENT_PYTHON, needs_hub
 from hub_client import login, roster_csv, start_server, throwaway_class, token_for
 from kernel_leak_probe import PASTED, judge, kernel_code
 
+import course
+
 A = "00-simulation"
 pytestmark = needs_hub()
 
@@ -197,7 +199,8 @@ def test_a_class_on_the_hub(hub_class):
     ada_home = Path(pwd.getpwnam(names["ada"]).pw_dir)
     got = _probe(names["ben"], str(STUDENT_PYTHON), [
         ada_home, ada_home / A / f"{A}.ipynb", inbound, st.exchange / st.course_id / "feedback",
-        st.course / "source" / A / f"{A}.ipynb", st.grades / "gradebook.db", st.submitted])
+        st.course / "source" / A / f"{A}.ipynb", st.grades / "gradebook.db", st.submitted,
+        Path(course.__file__), ROOT / "assignments" / "source" / A / f"{A}.ipynb"])  # the answer key, at the source
     assert set(got.values()) == {"EACCES"}, got
     # formgrader: an instructor gets the page, a student the hub's 403
     r = sessions["ben"].get(f"{url}/services/formgrader/formgrader", timeout=180)

@@ -59,7 +59,7 @@ def test_the_commands_in_order(place):
     tag, base = place
     state, exchange = base / "state", base / "exchange"
     printed = _dyncourse("hub", "start", "--state", state, "--course", base / "course", "--exchange", exchange,
-                         "--instructor", f"{tag}prof", "--grader", f"{tag}grader",
+                         "--instructor", f"{tag}prof", "--grader", f"{tag}grader", "--staff-group", f"{tag}staff",
                          "--student-env", STUDENT_PYTHON.parent.parent, "--dry-run")
     assert printed.strip().endswith(f"-f {state / 'hub' / 'jupyterhub_config.py'}")
     assert _mode(state / "hub") == 0o700 and _mode(state / "hub.json") == 0o600
