@@ -77,7 +77,8 @@ def check_runnable(python: str, user: str, module: str = "jupyterhub") -> None:
     if done.returncode != 0:
         raise StepFailed(f"the Unix user {user} cannot run {python} with {module} ({done.stderr.strip()[-300:]}); "
                          f"the servers of the class run as their users: make the environments from a Python "
-                         f"every user can run (e.g. PYTHON=/usr/bin/python3 make hub), installed where all may read")
+                         f"every user can run, where they may read (`make hub` makes them in /opt/dyncourse from "
+                         f"the system's Python: scripts/hub-envs.sh)")
 
 
 def ensure_staff(names, group: str = STAFF_GROUP) -> None:

@@ -92,6 +92,7 @@ class SandboxProcess:
         self.phase: tuple = ("boot", None)
         self.line_bytes = 0  # size of the last report line yielded
         self.run = None  # a run started by the zygote, when there is one
+        self.started_at = time.monotonic()  # the boot deadline runs from here, whichever way the run starts
         read_fd, write_fd = os.pipe()
         home = workdir / "home"
         self.stderr = tempfile.TemporaryFile()
@@ -197,8 +198,7 @@ class SandboxProcess:
         """
         sel = selectors.DefaultSelector()
         sel.register(self.fd, selectors.EVENT_READ)
-        start = time.monotonic()
-        phase, phase_start = ("boot", None), start
+        phase, phase_start = ("boot", None), self.started_at
         self.phase = phase
         buffer, scanned, received, skipping = bytearray(), 0, 0, False
         lim = self.limits
