@@ -13,9 +13,10 @@ the same prepared output folder, sealed, without feedback:
 For each it reports submissions per minute, the peak resident memory of the grader's own process (with
 the cluster: the scheduler too, which runs in it) and of the largest worker, the instructor process's
 CPU seconds per submission (what it spends recording results: the ledger, the gradebook's writes, the
-scheduling), and the scaling efficiency against one worker.  Feedback, which stays on the instructor's
-machine, is timed on a sample of the graded students (``--feedback-sample``).  From these it projects
-the hours for 12,000 submissions on N machines of this kind and says what binds first.
+scheduling; the memory sampler's own thread taken off), and the scaling efficiency against one
+worker.  Feedback, which stays on the instructor's machine, is timed on a sample of the graded
+students (``--feedback-sample``).  From these it projects the hours for 12,000 submissions on N
+machines of this kind and says what binds first.
 """
 
 from __future__ import annotations
@@ -71,20 +72,32 @@ def _varied(data: bytes, student: str) -> bytes:
     return nbformat.writes(nb).encode("utf-8")
 
 
+class Sampler(TreeSampler):
+    """The memory sampler, which also keeps its own CPU time (to take off the grader's)."""
+
+    cpu = 0.0
+
+    def run(self):
+        try:
+            super().run()
+        finally:
+            self.cpu = time.thread_time()
+
+
 def grade(assignment: str, subs: Path, out: Path, *, workers: int | None = None, scheduler: str | None = None,
           cluster=None) -> dict:
     from autograder.grading import grade_assignment
 
-    sampler = TreeSampler()
+    sampler = Sampler()
     sampler.start()
     cpu0 = resource.getrusage(resource.RUSAGE_SELF)
     t0 = time.monotonic()
     report = grade_assignment(assignment, subs, out, workers=workers, scheduler=scheduler, feedback=False)
     seconds = time.monotonic() - t0
     cpu1 = resource.getrusage(resource.RUSAGE_SELF)
-    cpu = (cpu1.ru_utime + cpu1.ru_stime) - (cpu0.ru_utime + cpu0.ru_stime)
     sampler.done.set()
     sampler.join()
+    cpu = (cpu1.ru_utime + cpu1.ru_stime) - (cpu0.ru_utime + cpu0.ru_stime) - sampler.cpu
     n = len(report.graded) + len(report.not_graded)
     worker_rss = sampler.peak_worker
     if cluster is not None:  # the cluster's workers are the nanny's children, not the grader's

@@ -24,6 +24,7 @@ import shutil
 import socket
 import subprocess
 import tempfile
+import threading
 import time
 from contextlib import contextmanager
 from pathlib import Path
@@ -179,7 +180,16 @@ class ZygoteRun:
 
 
 _SHARED: dict[tuple[str, str | None], Zygote] = {}
-_FAILED: set[tuple[str, str | None, int]] = set()  # (interpreter, mode, process) that could not start one
+_FAILED: set[tuple[str, str | None, int]] = set()
+_LOCK = threading.Lock()
+
+
+def _new_lock() -> None:
+    global _LOCK
+    _LOCK = threading.Lock()  # a fork taken while another thread held it gets one of its own
+
+
+os.register_at_fork(after_in_child=_new_lock)  # (interpreter, mode, process) that could not start one
 
 
 def shared(interp: Interpreter, mode: str | None) -> Zygote | None:
@@ -190,6 +200,11 @@ def shared(interp: Interpreter, mode: str | None) -> Zygote | None:
     """
     if os.environ.get(ZYGOTE_VAR, "1").strip() == "0":
         return None
+    with _LOCK:  # the threads of a Dask worker share one
+        return _shared(interp, mode)
+
+
+def _shared(interp: Interpreter, mode: str | None) -> Zygote | None:
     key = (interp.executable, mode)
     zygote = _SHARED.get(key)
     if zygote is not None and zygote.alive():
