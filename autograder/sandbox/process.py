@@ -299,4 +299,15 @@ def sweep_stale_sandboxes() -> None:
         except (OSError, ValueError):
             continue  # just being created, or not a sandbox folder
         if not alive:
+            _remove_elsewhere(folder / "control-elsewhere")
             shutil.rmtree(folder, ignore_errors=True)
+
+
+def _remove_elsewhere(note: Path) -> None:
+    """Remove the zygote's socket folder that ``note`` names (one it had to make in /tmp), if it is one."""
+    try:
+        where = Path(note.read_text().strip())
+    except OSError:
+        return
+    if where.parent == Path("/tmp") and where.name.startswith("dyncourse-zyc-") and not where.is_symlink():
+        shutil.rmtree(where, ignore_errors=True)

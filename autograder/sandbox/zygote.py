@@ -60,9 +60,8 @@ class Zygote:
         self.proc = None
         try:
             self.lib = stage_runtime(self.folder / "run")  # exposed, read-only, to every sandbox
-            control = self.folder / "control"  # never exposed: the socket stays out of graded code's reach
-            control.mkdir(mode=0o700)
-            self.address = str(control / "zygote.sock")
+            self.control = _control_folder(self.folder)  # never exposed: out of graded code's reach
+            self.address = str(self.control / "zygote.sock")
             listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
             try:
                 listener.bind(self.address)
@@ -153,7 +152,29 @@ class Zygote:
             proc.stdout.close()
         if getattr(self, "_stderr", None) is not None:
             self._stderr.close()
+        control = getattr(self, "control", None)
+        if control is not None and self.folder not in control.parents:
+            shutil.rmtree(control, ignore_errors=True)
         shutil.rmtree(self.folder, ignore_errors=True)
+
+
+_MAX_SOCKET_PATH = 100  # bytes: the kernel takes at most 107 for a Unix socket's path
+
+
+def _control_folder(folder: Path) -> Path:
+    """The folder (mode 0700) for the zygote's socket: inside ``folder``, or in ``/tmp`` when that path is too long.
+
+    A long ``$TMPDIR`` (pytest's, a grader's private one) would make the socket's path longer than a
+    Unix socket may have.  Outside ``folder`` it is named in ``folder/control``, so that a sweep of a
+    dead grader's folder finds it.
+    """
+    control = folder / "control"
+    if len(str(control / "zygote.sock").encode()) <= _MAX_SOCKET_PATH:
+        control.mkdir(mode=0o700)
+        return control
+    short = Path(tempfile.mkdtemp(prefix="dyncourse-zyc-", dir="/tmp"))
+    (folder / "control-elsewhere").write_text(str(short))
+    return short
 
 
 class ZygoteRun:

@@ -15,6 +15,7 @@ import subprocess
 import sys
 import textwrap
 import time
+from pathlib import Path
 
 import pytest
 
@@ -145,17 +146,24 @@ import sys
 from autograder.sandbox import Limits, interpreter, isolation_level, run_sealed
 from autograder.sandbox import zygote as zygotes
 z = zygotes.shared(interpreter(None), isolation_level())
-print(z.pid, z.folder, flush=True)
+print(z.pid, z.control, flush=True)
 run_sealed(["import time\nwhile True:\n    time.sleep(1)"], [], limits=Limits(cell_seconds=600, total_seconds=600))
 '''
 
 
 def test_a_killed_grader_takes_its_zygote_and_sandboxes_with_it(tmp_path):
+    # a temporary folder so deep that the zygote's socket cannot live there (a Unix socket's path has at
+    # most 107 bytes): it goes to /tmp, and is swept with the rest
+    tmp_path = tmp_path / ("deep-" * 12)
+    tmp_path.mkdir()
     env = dict(os.environ, TMPDIR=str(tmp_path))
     proc = subprocess.Popen([sys.executable, "-c", GRADER], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
                             text=True)
     try:
-        pid, folder = proc.stdout.readline().split()
+        line = proc.stdout.readline()
+        assert line, proc.stderr.read()
+        pid, control = line.split()
+        assert Path(control).parent == Path("/tmp")
         deadline = time.monotonic() + 60
         while not list(tmp_path.glob("dyncourse-sbx-*/run0/home")) and time.monotonic() < deadline:
             time.sleep(0.2)
@@ -174,6 +182,7 @@ def test_a_killed_grader_takes_its_zygote_and_sandboxes_with_it(tmp_path):
     assert list(tmp_path.glob("dyncourse-zyg-*"))
     sweep_stale_sandboxes_in(tmp_path, sweep_stale_sandboxes)
     assert not list(tmp_path.glob("dyncourse-zyg-*")) and not list(tmp_path.glob("dyncourse-sbx-*"))
+    assert not Path(control).exists()
 
 
 def sweep_stale_sandboxes_in(folder, sweep):
