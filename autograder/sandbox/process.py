@@ -289,6 +289,17 @@ def process_start(pid: int) -> str | None:
         return None
 
 
+ORPHAN_SECONDS = 3600
+"""A sandbox or zygote folder without a readable owner file is swept once it is this old."""
+
+
+def _age(folder: Path) -> float:
+    try:
+        return time.time() - folder.lstat().st_mtime
+    except OSError:
+        return 0.0
+
+
 def sweep_stale_sandboxes() -> None:
     """Remove sandbox and zygote folders of grader processes that were killed before they could clean up."""
     tmp = Path(tempfile.gettempdir())
@@ -297,7 +308,8 @@ def sweep_stale_sandboxes() -> None:
             pid, start = (folder / "owner").read_text().split()
             alive = process_start(int(pid)) == start
         except (OSError, ValueError):
-            continue  # just being created, or not a sandbox folder
+            # just being created (its owner file comes right after), or a removal that was cut short
+            alive = _age(folder) < ORPHAN_SECONDS
         if not alive:
             _remove_elsewhere(folder / "control-elsewhere")
             shutil.rmtree(folder, ignore_errors=True)

@@ -220,3 +220,16 @@ def _running_in(folder) -> list[str]:
         if str(folder) in cmd or cwd.startswith(str(folder)):
             found.append(f"{entry}: {cmd[:120]}")
     return found
+
+
+def test_a_folder_whose_owner_file_is_gone_is_swept_once_it_is_old(tmp_path):
+    from autograder.sandbox.process import ORPHAN_SECONDS, sweep_stale_sandboxes
+
+    old, new = tmp_path / "dyncourse-zyg-old", tmp_path / "dyncourse-sbx-new"
+    for folder in (old, new):
+        (folder / "run" / "lib").mkdir(parents=True)  # what a removal cut short leaves: no owner file
+    past = time.time() - ORPHAN_SECONDS - 60
+    os.utime(old, (past, past))
+    sweep_stale_sandboxes_in(tmp_path, sweep_stale_sandboxes)
+    assert not old.exists()
+    assert new.exists()  # it may be a folder being made right now
