@@ -36,9 +36,7 @@ from .pool import (
     WORKER_MEMORY_BYTES,
     _task_deadline,
     _worker,
-    crashed_result,
-    failed_result,
-    not_graded_result,
+    record_message,
 )
 
 __all__ = ["ClusterUnavailable", "grade_on_worker", "run_dask_pool"]
@@ -99,24 +97,7 @@ def run_dask_pool(tasks, scheduler: str, commit, assignment, notebooks) -> None:
 
         def finish(task: dict, message) -> bool:
             """Record ``message`` (pool.py's rules); ``True`` when the submission is to be tried again."""
-            kind, payload = message
-            student = task["student"]
-            if kind == "ok":
-                commit(payload, task)
-            elif kind == "error":
-                commit(failed_result(task, notebooks, "error", f"the grader failed on this submission ({payload}); "
-                                                         "it will be graded again on the next run", retry=True), task)
-            elif kind == "infra":
-                infra[student] = infra.get(student, 0) + 1
-                if infra[student] < 2:
-                    return True
-                commit(not_graded_result(task, notebooks, payload), task)
-            else:  # "died", "oom"
-                deaths[student] = deaths.get(student, 0) + 1
-                if deaths[student] < 2:
-                    return True
-                commit(crashed_result(task, notebooks, payload), task)
-            return False
+            return record_message(task, message, commit, notebooks, {"died": deaths, "infra": infra})
 
         pending = as_completed([submit(task) for task in tasks], loop=client.loop)
         try:

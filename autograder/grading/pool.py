@@ -18,7 +18,7 @@ from .one_submission import grade_submission, result_row
 from .report import NOT_GRADED, InfrastructureError
 
 __all__ = ["WORKER_MEMORY_BYTES", "crashed_result", "die_with_parent", "failed_result", "not_graded_result",
-           "run_pool"]
+           "record_message", "run_pool"]
 
 
 WORKER_MEMORY_BYTES = 2 * 1024**3
@@ -128,25 +128,8 @@ def _run_workers(tasks, workers, commit, notebooks, keep_from_workers) -> None:
     me = os.getpid()
 
     def finish(task, message) -> None:
-        kind, payload = message
-        student = task["student"]
-        if kind == "ok":
-            commit(payload, task)
-        elif kind == "error":
-            commit(failed_result(task, notebooks, "error", f"the grader failed on this submission ({payload}); "
-                                                     "it will be graded again on the next run", retry=True), task)
-        elif kind == "infra":
-            infra[student] = infra.get(student, 0) + 1
-            if infra[student] < 2:
-                queue.append(task)
-            else:
-                commit(not_graded_result(task, notebooks, payload), task)
-        else:
-            deaths[student] = deaths.get(student, 0) + 1
-            if deaths[student] < 2:
-                queue.append(task)
-            else:
-                commit(crashed_result(task, notebooks, payload), task)
+        if record_message(task, message, commit, notebooks, {"died": deaths, "infra": infra}):
+            queue.append(task)
 
     def start(task) -> None:
         recv = send = None
@@ -199,6 +182,30 @@ def _run_workers(tasks, workers, commit, notebooks, keep_from_workers) -> None:
             proc.kill()
             proc.join()
             conn.close()
+
+
+def record_message(task: dict, message, commit, notebooks, tries: dict) -> bool:
+    """Record a worker's ``(kind, payload)`` for ``task`` by the pool's rules; True when it is to be tried again.
+
+    ``ok`` is committed; ``error`` is committed as an error to grade again next run; ``infra`` (the
+    machinery failed) and a worker's death (``died``, ``oom``) are tried once more, then committed as
+    ``not graded`` and ``crashed``.  ``tries`` counts the attempts per kind (``"died"``, ``"infra"``).
+    """
+    kind, payload = message
+    student = task["student"]
+    if kind == "ok":
+        commit(payload, task)
+    elif kind == "error":
+        commit(failed_result(task, notebooks, "error", f"the grader failed on this submission ({payload}); "
+                                                 "it will be graded again on the next run", retry=True), task)
+    else:
+        counts = tries["infra" if kind == "infra" else "died"]
+        counts[student] = counts.get(student, 0) + 1
+        if counts[student] < 2:
+            return True
+        result = not_graded_result if kind == "infra" else crashed_result
+        commit(result(task, notebooks, payload), task)
+    return False
 
 
 def failed_result(task: dict, notebooks, status: str, message: str, *, retry: bool = False) -> dict:
