@@ -10,10 +10,13 @@ baseline.  Both sides compute the same physics, so the ratio measures the view.
 For the top animator: frames per second of the browser-side playback in headless Chromium over about
 three seconds (goal: 30 or more), measured by counting canvas redraws; skipped without Chromium.
 
-Input to pixels, for every explorer, in headless Chromium: one notebook shows them all
-(plus the damping baseline above as a real ``interact`` cell drawing inline PNGs, and a floor: one bqplot
-point moved by a kernel observer, the least any kernel-driven view pays); for each, the script
-focuses a slider's handle in the page and sends ArrowRight (ArrowLeft on the way back), and times, in
+Input to pixels, for every explorer, in headless Chromium: each explorer in a notebook and kernel of
+its own, as in its chapter (plus the damping baseline above as a real ``interact`` cell drawing inline
+PNGs, and a floor: one bqplot point moved by a kernel observer, the least any kernel-driven view pays);
+for each, the mouse rests on a slider's handle for a moment (``--reach``, as a hand does before it
+moves one: the explorers work out that slider's next steps meanwhile, see
+``dyncourse.widgets.lookahead``), then the script focuses the handle and sends ArrowRight (ArrowLeft
+on the way back), and times, in
 the page, from that key event until the explorer's figures show different pixels: a cheap hash of the
 canvas pixels (ipympl, the top animator) or of the SVG markup (bqplot) and inline images, polled every
 animation frame.  Before each step it waits for the previous one to settle (kernel idle, the hash still
@@ -44,6 +47,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 GOAL_MS, GOAL_RATIO, GOAL_FPS = 20.0, 5.0, 30.0
 GOAL_PIXELS_P50_MS, GOAL_PIXELS_P95_MS = 50.0, 100.0
+REACH_S = 1.5  # [s] the mouse rests on a slider before its first step
 
 
 def _stats(samples):
@@ -295,13 +299,15 @@ _PIXEL_STEP_JS = r"""
   const handle = slider.querySelector('.noUi-handle');
   handle.focus();
   const before = window.__dcHash(k);
+  const applied = () => (globalThis.dyncourseLookahead || {}).applied || 0;
+  const a0 = applied();
   const t0 = performance.now();
   handle.dispatchEvent(new KeyboardEvent('keydown', {key, code: key, bubbles: true, cancelable: true}));
   handle.dispatchEvent(new KeyboardEvent('keyup', {key, code: key, bubbles: true, cancelable: true}));
   const tick = () => {
     const now = window.__dcHash(k);
     const dt = performance.now() - t0;
-    if (now !== before && now !== '') resolve(dt);
+    if (now !== before && now !== '') resolve([dt, applied() > a0]);
     else if (dt > limitMs) resolve(null);
     else requestAnimationFrame(tick);
   };
@@ -318,13 +324,14 @@ _DRAG_ARM_JS = r"""
 ([k, limitMs]) => {
   window.__dcDrag = null;
   const before = window.__dcHash(k);
+  const drawn = () => (globalThis.dyncoursePoleZeroGuess || {}).drawn || 0;
   window.__dcOnMove = () => {
     window.__dcOnMove = null;
-    const t0 = performance.now();
+    const t0 = performance.now(), d0 = drawn();
     const tick = () => {
       const now = window.__dcHash(k);
       const dt = performance.now() - t0;
-      if (now !== before && now !== '') window.__dcDrag = dt;
+      if (now !== before && now !== '') { window.__dcDrag = dt; window.__dcDragHit = drawn() > d0; }
       else if (dt > limitMs) window.__dcDrag = -1;
       else requestAnimationFrame(tick);
     };
@@ -345,18 +352,18 @@ _UPPER_POLE_JS = r"""
 """
 
 
-def _drag_steps(page, k: int, steps: int, settle) -> tuple[list[float], int]:
+def _drag_steps(page, k: int, steps: int, settle) -> tuple[list[float], int, int]:
     """Drag the upper pole of cell k one mouse move per step (``steps // 2`` right, then back)."""
     page.locator(".jp-CodeCell").nth(k).locator(".dyncourse-splane").scroll_into_view_if_needed()
     settle()
     start = page.evaluate(_UPPER_POLE_JS, k)
     if start is None:
-        return [], steps
+        return [], steps, 0
     x, y = start
     page.mouse.move(x, y)
     page.mouse.down()
     settle()
-    times, misses = [], 0
+    times, misses, hits = [], 0, 0
     try:
         for i in range(steps):
             x += 4.0 if i < steps // 2 else -4.0
@@ -367,20 +374,26 @@ def _drag_steps(page, k: int, steps: int, settle) -> tuple[list[float], int]:
                 misses += 1
             else:
                 times.append(dt / 1e3)
+                hits += bool(page.evaluate("() => window.__dcDragHit"))
             settle()
     finally:
         page.mouse.up()
     settle()
-    return times, misses
+    return times, misses, hits
 
 
-def bench_slider_to_pixels(steps: int, only: str = "") -> list[tuple[str, list[float], int]]:
-    """Input-to-pixels times [s] in Chromium for every explorer: ``(name, times, misses)``.
+def bench_slider_to_pixels(steps: int, only: str = "",
+                           reach_s: float = REACH_S) -> list[tuple[str, list[float], int, int]]:
+    """Input-to-pixels times [s] in Chromium for every explorer: ``(name, times, misses, hits)``.
 
     Explorers with sliders get key presses on a slider, the pole-zero plotter mouse moves of a dragged
     pole.  ``misses`` counts steps whose figures had not changed after 20 s (a key press that does not
     move the slider, at the end of its range, is not possible: the walk goes ``steps // 2`` right and
-    back).  ``only`` keeps the explorers whose name contains it (and the two reference rows).
+    back).  ``hits`` counts the steps the browser drew from what the kernel had sent ahead (the
+    look-ahead tables, the pole-zero plotter's own computation) rather than from the kernel's answer.
+    ``only`` keeps the explorers whose name contains it (and the two reference rows).
+    Before the first key press the mouse rests on the slider for ``reach_s`` seconds, as a hand does
+    before it moves one (0: press at once).
     """
     sys.path.insert(0, str(ROOT / "tests" / "widgets"))
     import browser
@@ -392,40 +405,55 @@ def bench_slider_to_pixels(steps: int, only: str = "") -> list[tuple[str, list[f
     cells = [(n, src) for n, src in _PIXEL_CELLS if only in n or n.startswith(_REFERENCES)]
     results = []
     with browser.LabServer() as lab, sync_playwright() as pw:
-        browser.write_notebook(lab.root / "latency.ipynb", [src for _, src in cells])
         chromium = browser.launch_chromium(pw)
         try:
             page = chromium.new_page(viewport={"width": 1280, "height": 900})
             page.set_default_timeout(browser.WAIT_S * 4000)
-            browser.open_notebook(page, lab, "latency.ipynb", timeout=browser.WAIT_S * 4)
-            page.evaluate(_PIXEL_HASH_JS)
-            for k, (name, _) in enumerate(cells):
-                page.locator(".jp-CodeCell").nth(k).scroll_into_view_if_needed()
+            for n, (name, src) in enumerate(cells):
+                # Each explorer in a notebook and kernel of its own, as in a chapter's notebook.
+                browser.write_notebook(lab.root / f"latency-{n}.ipynb", [src])
+                browser.open_notebook(page, lab, f"latency-{n}.ipynb", timeout=browser.WAIT_S * 4)
+                page.evaluate(_PIXEL_HASH_JS)
+                k = 0
                 if name in _DRAGGED:
                     page.evaluate("([k, skip]) => { window.__dcSkip[k] = skip; }", [k, _DRAGGED[name]])
-                    times, misses = _drag_steps(page, k, steps, lambda k=k: page.evaluate(_PIXEL_SETTLE_JS, k))
-                    results.append((name, times, misses))
-                    continue
-                times, misses = [], 0
-                page.evaluate(_PIXEL_SETTLE_JS, k)
-                for i in range(steps):
-                    key = "ArrowRight" if i < steps // 2 else "ArrowLeft"
-                    dt = page.evaluate(_PIXEL_STEP_JS, [k, key, 20000])
-                    if dt is None:
-                        misses += 1
-                    else:
-                        times.append(dt / 1e3)
-                    page.evaluate(_PIXEL_SETTLE_JS, k)
-                results.append((name, times, misses))
+                    times, misses, hits = _drag_steps(page, k, steps,
+                                                      lambda k=k: page.evaluate(_PIXEL_SETTLE_JS, k))
+                else:
+                    times, misses, hits = _key_steps(page, k, steps, reach_s)
+                results.append((name, times, misses, hits))
+                lab.shutdown_kernels()
         finally:
             chromium.close()
     return results
+
+
+def _key_steps(page, k: int, steps: int, reach_s: float) -> tuple[list[float], int, int]:
+    """Press the arrow keys on cell k's first visible slider (``steps // 2`` right, then back)."""
+    times, misses, hits = [], 0, 0
+    if reach_s > 0:  # a hand comes to the slider before it moves it
+        page.locator(".jp-CodeCell").nth(k).locator(".widget-slider .noUi-handle").filter(
+            visible=True).first.hover()
+        time.sleep(reach_s)
+    page.evaluate(_PIXEL_SETTLE_JS, k)
+    for i in range(steps):
+        key = "ArrowRight" if i < steps // 2 else "ArrowLeft"
+        answer = page.evaluate(_PIXEL_STEP_JS, [k, key, 20000])
+        if answer is None:
+            misses += 1
+        else:
+            times.append(answer[0] / 1e3)
+            hits += bool(answer[1])
+        page.evaluate(_PIXEL_SETTLE_JS, k)
+    return times, misses, hits
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=200, help="parameter changes per widget")
     ap.add_argument("--steps", type=int, default=30, help="slider steps per explorer in Chromium")
+    ap.add_argument("--reach", type=float, default=REACH_S,
+                    help="seconds the mouse rests on a slider before its first key press (0: none)")
     ap.add_argument("--only", default="", help="slider to pixels: only the explorers whose name contains this")
     ap.add_argument("--no-browser", action="store_true", help="skip the Chromium measurements")
     args = ap.parse_args(argv)
@@ -459,7 +487,7 @@ def main(argv=None) -> int:
         print(line.format(*r))
 
     if not args.no_browser:
-        ok &= _print_pixels(bench_slider_to_pixels(args.steps, args.only))
+        ok &= _print_pixels(bench_slider_to_pixels(args.steps, args.only, args.reach))
     return 0 if ok else 1
 
 
@@ -469,23 +497,24 @@ def _print_pixels(results) -> bool:
     if not results:
         print("\ninput to pixels in Chromium: skipped (no Chromium or Playwright)")
         return True
-    base = next((t for n, t, _ in results if n.startswith("baseline")), [])
+    base = next((t for n, t, *_ in results if n.startswith("baseline")), [])
     base_med = _stats(base)[0] if base else float("nan")
     print(f"\ninput to pixels in Chromium (1280x900, one key press or mouse move per step, load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
-    head = ("explorer", "steps", "p50 [ms]", "p95 [ms]", "baseline p50 / p50",
+    head = ("explorer", "steps", "drawn ahead", "p50 [ms]", "p95 [ms]", "baseline p50 / p50",
             f"goal (p50 <= {GOAL_PIXELS_P50_MS:g}, p95 <= {GOAL_PIXELS_P95_MS:g} ms)")
     rows, ok = [], True
-    for name, times, misses in results:
+    for name, times, misses, hits in results:
         if not times:
-            rows.append((name, f"0 ({misses} missed)", "", "", "", "MISSED"))
+            rows.append((name, f"0 ({misses} missed)", "", "", "", "", "MISSED"))
             ok = False
             continue
         med, p95 = _stats(times)
         good = med <= GOAL_PIXELS_P50_MS and p95 <= GOAL_PIXELS_P95_MS and misses == 0
         if not name.startswith(_REFERENCES):
             ok &= good
-        rows.append((name, f"{len(times)}" + (f" ({misses} missed)" if misses else ""), f"{med:.0f}", f"{p95:.0f}",
+        rows.append((name, f"{len(times)}" + (f" ({misses} missed)" if misses else ""), f"{hits}", f"{med:.0f}",
+                     f"{p95:.0f}",
                      "" if name.startswith(_REFERENCES) else f"{base_med / med:.1f}x",
                      "(reference)" if name.startswith(_REFERENCES) else ("ok" if good else "MISSED")))
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]

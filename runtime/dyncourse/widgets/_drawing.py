@@ -81,7 +81,9 @@ class Blitter:
         for a in self.artists:
             a.set_animated(True)
         self._background = None
+        self._current = False  # whether the canvas's buffer shows the artists' present state
         figure.canvas.mpl_connect("draw_event", self._on_draw)
+        figure._dyncourse_blitter = self  # read by the look-ahead, which renders the figure itself
 
     def _on_draw(self, event) -> None:
         self._background = self.figure.canvas.copy_from_bbox(self.figure.bbox)
@@ -90,16 +92,27 @@ class Blitter:
     def _paint(self) -> None:
         for a in self.artists:
             self.figure.draw_artist(a)
+        self._current = True
 
     def update(self) -> None:
         """Show the artists' current state."""
         canvas = self.figure.canvas
         if self._background is None:
+            self._current = False
             canvas.draw_idle()
             return
         canvas.restore_region(self._background)
         self._paint()
         canvas.blit(self.figure.bbox)
+
+    def paint_buffer(self) -> None:
+        """Leave the figure's whole picture in the canvas's buffer without sending it anywhere.
+
+        Nothing to do when the last :meth:`update` painted it; else a full draw (which paints the
+        artists too, through the draw event).
+        """
+        if not self._current:
+            self.figure.canvas.draw()
 
     def redraw(self, now: bool = False) -> None:
         """Draw everything again (call when something outside ``artists`` changed).
@@ -110,6 +123,7 @@ class Blitter:
         """
         drawn = self._background is not None
         self._background = None
+        self._current = False
         if now and drawn:
             self.figure.canvas.draw()
         else:

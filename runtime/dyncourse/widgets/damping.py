@@ -26,6 +26,7 @@ from dyncourse.systems import MCK
 from ..numbers import format_number
 from ._controls import MessageLine, Throttle, flow_row, labelled_slider, slider_for
 from .damping_model import CASE_ZETAS, DampingModel
+from .lookahead import attach
 from .s_plane import SPlane, nice_radius
 
 __all__ = ["DampingExplorer", "damping_explorer"]
@@ -102,6 +103,7 @@ class DampingExplorer(W.VBox):
         self.add_class("dyncourse-damping")
         self._sync_zeta_sliders()
         self._refresh()
+        self.lookahead = attach(self)
 
     # --- figures -----------------------------------------------------------------------------------
     def _build_figures(self) -> None:

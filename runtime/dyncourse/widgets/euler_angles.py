@@ -24,6 +24,7 @@ import numpy as np
 from ._controls import MessageLine, Throttle, flow_row
 from ._drawing import Blitter, ipympl_figure, readout_table
 from .euler_angles_model import SEQUENCES, EulerFrames, euler_frames
+from .lookahead import attach
 
 __all__ = ["EulerAngleExplorer", "euler_angle_explorer"]
 
@@ -110,6 +111,7 @@ class EulerAngleExplorer(ipw.VBox):
         controls = ipw.VBox([self.sequence, *self.sliders, self.intermediate, self.matrix])
         super().__init__([flow_row([controls, fig.canvas]), self.message])
         self.add_class("dc-euler-explorer")
+        self.lookahead = attach(self, figures=[self.figure])
         self._relabel()
 
     def update(self) -> None:

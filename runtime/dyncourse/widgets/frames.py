@@ -23,6 +23,7 @@ import numpy as np
 from ._controls import MessageLine, Throttle, flow_row
 from ._drawing import Blitter, fmt, ipympl_figure, readout_table
 from .frames_model import BASES, PATHS, FrameSnapshot, frame_snapshot
+from .lookahead import attach
 
 __all__ = ["FrameExplorer", "frame_explorer"]
 
@@ -102,6 +103,7 @@ class FrameExplorer(ipw.VBox):
                              self.speed_rate, self.readout, self.caption])
         super().__init__([flow_row([controls, fig.canvas]), self.message])
         self.add_class("dc-frames-explorer")
+        self.lookahead = attach(self, figures=[self.figure])
         self._new_path(fraction=float(np.clip(position, 0.0, 1.0)))
 
     def update(self) -> None:

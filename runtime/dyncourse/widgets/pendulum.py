@@ -29,6 +29,7 @@ from dyncourse.systems import PENDULUM
 
 from ._controls import MessageLine, Throttle, flow_row
 from ._drawing import fmt, readout_table
+from .lookahead import attach
 from .pendulum_model import METHODS, PendulumRun, separatrix, simulate_pendulum
 
 __all__ = ["PendulumExplorer", "pendulum_explorer"]
@@ -133,6 +134,7 @@ class PendulumExplorer(ipw.VBox):
         figures = flow_row([self.bob_figure, self.phase_figure, self.time_figure])
         super().__init__([controls, animation, figures, self.readout, self.message])
         self.add_class("dc-pendulum-explorer")
+        self.lookahead = attach(self)
         self._simulate()
 
     def update(self) -> None:

@@ -8,7 +8,9 @@ no server-side rendering (an ipympl figure would re-rasterise all three plots on
 
 The figures are built once.  A drag event moves the pole in :class:`PoleZeroModel`, then the view
 replaces the data arrays of the existing marks (throttled to 25 updates a second).  The LaTeX formula
-is re-typeset only when a drag ends, since typesetting is the slowest part of an update.
+is re-typeset only when a drag ends, since typesetting is the slowest part of an update.  While a point
+is dragged, the browser draws the two responses itself from the poles and zeros
+(:mod:`dyncourse.widgets.pole_zero_guess`) before the kernel's answer arrives.
 
 The kernel's model is the only truth about where the poles and zeros are; the marks' arrays are its
 picture.  The browser writes those arrays too: click-to-add appends a point, and at the end of a drag
@@ -31,6 +33,7 @@ import numpy as np
 
 from ..numbers import format_number
 from ._controls import MessageLine, Throttle, flow_row
+from .pole_zero_guess import PoleZeroGuess
 from .pole_zero_model import DEFAULT_DEN, DEFAULT_NUM, PoleZeroModel
 from .s_plane import SPlane, nice_radius
 
@@ -160,6 +163,10 @@ class PoleZeroPlotter(W.VBox):
             self.message,
         ])
         self.add_class("dyncourse-pole-zero")
+        self.guess = PoleZeroGuess(marks=[self.marks[k] for k in (("pole", "real"), ("pole", "pair"),
+                                                                   ("zero", "real"), ("zero", "pair"))],
+                                   response_line=self.response_line, magnitude_line=self.magnitude_line,
+                                   t_scale=self._t_scale, omega_axis=self._omega_axis)
         self._refresh(final=True)
 
     # --- public operations (what the mouse does, callable from code) -------------------------------
@@ -264,6 +271,7 @@ class PoleZeroPlotter(W.VBox):
             self.plane.fit(np.concatenate([r.poles, r.zeros, [1.0 + 0j]]), shrink_below=0.25)
         self._sync_marks()
         self._draw_responses(r, final=final, message=message)
+        self.guess.show(self.model, self._index, self.kind.value)
 
     def _sync_marks(self) -> None:
         """Set every pole and zero mark's arrays to the model's points (a message only where they differ)."""

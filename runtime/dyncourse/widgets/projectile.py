@@ -25,6 +25,7 @@ from dyncourse.systems import PROJECTILE
 
 from ._controls import MessageLine, Throttle, flow_row
 from ._drawing import Blitter, fmt, ipympl_figure, readout_table
+from .lookahead import attach
 from .projectile_model import ProjectileScene, projectile_scene
 
 __all__ = ["ProjectileExplorer", "projectile_explorer"]
@@ -109,6 +110,7 @@ class ProjectileExplorer(ipw.VBox):
         super().__init__([controls, fig.canvas, self.readout, self.message])
         self.add_class("dc-projectile-explorer")
         self._fly()
+        self.lookahead = attach(self, figures=[self.figure])
 
     def update(self) -> None:
         """Recompute now with the current control values (skipping the throttle)."""

@@ -32,6 +32,7 @@ from dyncourse.systems import HOOP
 
 from ._controls import MessageLine, Throttle, flow_row
 from ._drawing import Blitter, fmt, ipympl_figure, readout_table
+from .lookahead import attach
 from .rotating_frame_model import (
     PART_NAMES,
     HoopSnapshot,
@@ -175,6 +176,7 @@ class RotatingFrameExplorer(ipw.VBox):
         self._draw_table()
         self._draw_hoop()
         self._show_scene()
+        self.lookahead = attach(self, figures=[self.table_figure, self.hoop_figure, self.eq_figure])
 
     def update(self) -> None:
         """Redraw both scenes now with the current control values (skipping the throttle)."""

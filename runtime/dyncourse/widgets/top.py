@@ -27,6 +27,7 @@ import numpy as np
 import traitlets
 
 from ._controls import MessageLine, Throttle, flow_row, labelled_slider
+from .lookahead import attach
 from .top_model import PRESETS, axis_deviation, preset, top_trajectory
 
 __all__ = ["TopAnimator", "TopCanvas", "top_animator"]
@@ -135,6 +136,7 @@ class TopAnimator(W.VBox):
         self._recompute()
         if autoplay:
             self.canvas.playing = True
+        self.lookahead = attach(self, exclude=[self.presets], steps_other=2)
 
     # --- public --------------------------------------------------------------------------------------
     def replay(self, rhs=None) -> str:
