@@ -17,7 +17,8 @@ for each, the mouse rests on a slider's handle for a moment (``--reach``, as a h
 moves one: the explorers work out that slider's next steps meanwhile, see
 ``dyncourse.widgets.lookahead``), then the script focuses the handle and sends ArrowRight (ArrowLeft
 on the way back), and times, in
-the page, from that key event until the explorer's figures show different pixels: a cheap hash of the
+the page, from that key event until the explorer's figures show different pixels (the time is read
+at the start of the animation frame whose check first sees them, before that check runs): a hash of the
 canvas pixels (ipympl, the top animator) or of the SVG markup (bqplot) and inline images, polled every
 animation frame.  Before each step it waits for the previous one to settle (kernel idle, the hash still
 for ten frames).  The pole-zero plotter has no slider: its upper pole is dragged with Chromium's own
@@ -305,8 +306,8 @@ _PIXEL_STEP_JS = r"""
   handle.dispatchEvent(new KeyboardEvent('keydown', {key, code: key, bubbles: true, cancelable: true}));
   handle.dispatchEvent(new KeyboardEvent('keyup', {key, code: key, bubbles: true, cancelable: true}));
   const tick = () => {
+    const dt = performance.now() - t0;  // read before hashing: the hash is the instrument's own cost
     const now = window.__dcHash(k);
-    const dt = performance.now() - t0;
     if (now !== before && now !== '') resolve([dt, applied() > a0]);
     else if (dt > limitMs) resolve(null);
     else requestAnimationFrame(tick);
@@ -329,8 +330,8 @@ _DRAG_ARM_JS = r"""
     window.__dcOnMove = null;
     const t0 = performance.now(), d0 = drawn();
     const tick = () => {
+      const dt = performance.now() - t0;  // read before hashing, as above
       const now = window.__dcHash(k);
-      const dt = performance.now() - t0;
       if (now !== before && now !== '') { window.__dcDrag = dt; window.__dcDragHit = drawn() > d0; }
       else if (dt > limitMs) window.__dcDrag = -1;
       else requestAnimationFrame(tick);

@@ -34,7 +34,8 @@ function putBuffers(state, paths, buffers) {
   });
 }
 
-// Counters for tests and benchmarks: tables received and steps answered, over all explorers on the page.
+// Counters for tests and benchmarks, over all explorers on the page: tables received, steps answered
+// from them, and how long the last one took to apply [ms].
 const counts = (globalThis.dyncourseLookahead = globalThis.dyncourseLookahead || { tables: 0, applied: 0 });
 
 async function initialize({ model }) {
@@ -109,7 +110,11 @@ async function initialize({ model }) {
       const figures = updates.filter(([m]) => !isText(m)), texts = updates.filter(([m]) => isText(m));
       const apply = () => {
         for (const [target, state] of figures) target.set_state(state);
-        if (texts.length) requestAnimationFrame(() => { for (const [target, state] of texts) target.set_state(state); });
+        if (texts.length) {
+          // After the next frame has been drawn: a timer set from an animation-frame callback runs
+          // once that frame's rendering is done.
+          requestAnimationFrame(() => setTimeout(() => { for (const [target, state] of texts) target.set_state(state); }, 0));
+        }
         for (const [figViews, bitmap] of frames) {
           for (const view of figViews) {
             if (!view.context || !view.canvas || !view.canvas.width) continue;
