@@ -18,6 +18,25 @@ from PIL import Image
 
 from dyncourse.widgets import lookahead as L
 
+
+@pytest.fixture(autouse=True)
+def _sending_comms(monkeypatch):
+    """Widgets whose comm has a kernel, so that ipywidgets sends their updates (to nowhere) as in a kernel.
+
+    Outside a kernel ipywidgets gets whatever comm the ``comm`` package makes, and whether that one
+    "has a kernel" depends on what else this process has imported; these tests must not.
+    """
+    import comm
+
+    class SendingComm(comm.base_comm.BaseComm):
+        kernel = True
+
+        def publish_msg(self, *args, **kwargs):
+            pass
+
+    monkeypatch.setattr(comm, "create_comm", lambda *a, **k: SendingComm(*a, **k))
+
+
 EXPLORERS = ["pendulum_explorer", "frame_explorer", "euler_angle_explorer", "projectile_explorer",
              "rotating_frame_explorer", "top_animator", "damping_explorer"]
 
@@ -193,3 +212,13 @@ def test_the_kernel_does_not_resend_what_the_browser_already_shows():
     la.settle()
     for model_id in {m for m, _ in guessed}:
         assert W.widgets.widget._instances[model_id]._property_lock == {}
+
+
+def test_the_fork_helpers_refuse_to_run_in_the_kernel_itself():
+    """Whatever calls them (the leak probe calls every function of the runtime), they must not mute,
+    regroup or end the process they are called in."""
+    send = W.Widget._send
+    for call in (lambda: L._mute_kernel(), lambda: L._run_fork(None, [], -1), lambda: L._walk(None, 0, [])):
+        with pytest.raises(RuntimeError, match="only in a fork"):
+            call()
+    assert W.Widget._send is send

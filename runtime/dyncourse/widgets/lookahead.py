@@ -337,8 +337,12 @@ class Lookahead(anywidget.AnyWidget):
             self.active = False
             return
         if pid == 0:  # the fork: never returns
-            os.close(r)
-            _run_fork(self, chains, w)
+            _FORK["pid"] = os.getpid()
+            try:
+                os.close(r)
+                _run_fork(self, chains, w)
+            finally:
+                os._exit(0)
         os.close(w)
         try:
             os.setpgid(pid, pid)  # the fork does the same; whichever runs first, the group exists
@@ -455,8 +459,12 @@ class Lookahead(anywidget.AnyWidget):
         r, w = os.pipe()
         pid = os.fork()
         if pid == 0:
-            os.close(r)
-            _run_fork(self, [(i, direction, values)], w)
+            _FORK["pid"] = os.getpid()
+            try:
+                os.close(r)
+                _run_fork(self, [(i, direction, values)], w)
+            finally:
+                os._exit(0)
         os.close(w)
         data = bytearray()
         while chunk := os.read(r, 1 << 20):
@@ -586,32 +594,39 @@ def _figure_png(fig) -> bytes:
     return out.getvalue()
 
 
+_FORK = {"pid": None}  # set in a fork, at the fork: the helpers below refuse to run anywhere else
+
+
+def _only_in_a_fork() -> None:
+    if _FORK["pid"] != os.getpid():
+        raise RuntimeError("look-ahead work runs only in a fork of the kernel, never in the kernel itself")
+
+
 def _run_fork(la: Lookahead, chains, fd: int) -> None:
     """In the fork: record instead of sending, then one more fork per chain so each starts from now."""
-    try:
-        os.setpgid(0, 0)  # the kernel kills the whole group when it has moved on
-        devnull = open(os.devnull, "w")
-        sys.stdout = sys.stderr = devnull
-        logging.disable(logging.CRITICAL)
-        _mute_kernel()
-        for i, _direction, values in chains:
-            pid = os.fork()
-            if pid == 0:
+    _only_in_a_fork()
+    os.setpgid(0, 0)  # the kernel kills the whole group when it has moved on
+    devnull = open(os.devnull, "w")
+    sys.stdout = sys.stderr = devnull
+    logging.disable(logging.CRITICAL)
+    _mute_kernel()
+    for i, _direction, values in chains:
+        pid = os.fork()
+        if pid == 0:
+            _FORK["pid"] = os.getpid()
+            try:
                 try:
-                    try:
-                        answer = _walk(la, i, values)
-                    except Exception as exc:  # reported, and the kernel goes on without this table
-                        answer = f"{type(exc).__name__}: {exc}"
-                    record = pickle.dumps((i, answer), protocol=pickle.HIGHEST_PROTOCOL)
-                    os.write(fd, struct.pack("<I", len(record)))
-                    view = memoryview(record)
-                    while view:
-                        view = view[os.write(fd, view):]
-                finally:
-                    os._exit(0)
-            os.waitpid(pid, 0)
-    finally:
-        os._exit(0)
+                    answer = _walk(la, i, values)
+                except Exception as exc:  # reported, and the kernel goes on without this table
+                    answer = f"{type(exc).__name__}: {exc}"
+                record = pickle.dumps((i, answer), protocol=pickle.HIGHEST_PROTOCOL)
+                os.write(fd, struct.pack("<I", len(record)))
+                view = memoryview(record)
+                while view:
+                    view = view[os.write(fd, view):]
+            finally:
+                os._exit(0)
+        os.waitpid(pid, 0)
 
 
 _recorded: list = []
@@ -619,6 +634,7 @@ _recorded: list = []
 
 def _mute_kernel() -> None:
     """Nothing may reach the kernel's sockets from a fork: record widget messages, drop the rest."""
+    _only_in_a_fork()
     import comm
 
     def record(widget, msg, buffers=None):
@@ -656,6 +672,7 @@ def _walk(la: Lookahead, i: int, values: list) -> list[Step]:
     That first step lets the browser return to the present value from any of the others: it holds the
     present state of every widget the walk touches, and the present pictures.
     """
+    _only_in_a_fork()
     slider = la.controls[i]
     own = {slider.model_id, la.model_id} | {fig.canvas.model_id for fig in la.figures}  # pictures instead
     start = _plain(slider.value)
