@@ -139,7 +139,8 @@ def test_guesses_match_the_explorers_own_answers(name):
         slider = la.controls[i]
         start = slider.value
         assert steps[0].value == pytest.approx(start)
-        own = {slider.model_id, la.model_id} | {f.canvas.model_id for f in la.figures}  # pictures
+        own = ({la.model_id} | {c.model_id for c in la.controls}  # controls: left to the kernel
+               | {f.canvas.model_id for f in la.figures})  # figures: pictures instead
         for step in steps:
             with _Recorder() as rec:
                 slider.value = step.value  # throttles call straight through outside an event loop

@@ -142,6 +142,7 @@ class Lookahead(anywidget.AnyWidget):
     """
 
     _esm = _STATIC / "lookahead.js"
+    _fd = _child = _timer = None  # as :meth:`close` finds them even if ``__init__`` did not finish
     controls = traitlets.List(trait=traitlets.Instance(W.Widget)).tag(sync=True, **W.widget_serialization)
     sliders = traitlets.List(trait=traitlets.Int()).tag(sync=True)
     value_keys = traitlets.List(trait=traitlets.Unicode()).tag(sync=True)
@@ -674,7 +675,11 @@ def _walk(la: Lookahead, i: int, values: list) -> list[Step]:
     """
     _only_in_a_fork()
     slider = la.controls[i]
-    own = {slider.model_id, la.model_id} | {fig.canvas.model_id for fig in la.figures}  # pictures instead
+    # Not guessed: the figures' canvases (pictures instead) and the controls.  A control that follows
+    # the slider is left to the kernel's answer: set in the browser, a slider view may round the value
+    # to its step and send that back, which the kernel would take for a person's change.
+    own = ({la.model_id} | {c.model_id for c in la.controls}
+           | {fig.canvas.model_id for fig in la.figures})
     start = _plain(slider.value)
     widgets = [w for w in _descendants(la.root) if w.model_id not in own]
     present = {w.model_id: w for w in widgets}
