@@ -21,6 +21,8 @@ import re
 from jinja2 import pass_context
 from nbconvert.filters.markdown_mistune import IPythonRenderer, MarkdownWithMath
 
+from .feedback_exporter import bounded_memo
+
 __all__ = ["MathMLRenderer", "markdown2html", "tex_to_mathml", "unconverted"]
 
 # Presentation MathML as latex2mathml writes it; anything else (and every element of another
@@ -190,5 +192,14 @@ def markdown2html(context, source: str) -> str:
     """
     cell = context.get("cell", {})
     attachments = cell.get("attachments", {}) if hasattr(cell, "get") else {}
-    renderer = MathMLRenderer(escape=False, attachments=attachments, anchor_link_text="¶")
-    return MarkdownWithMath(renderer=renderer).render(source)
+
+    def render() -> str:
+        renderer = MathMLRenderer(escape=False, attachments=attachments, anchor_link_text="¶")
+        return MarkdownWithMath(renderer=renderer).render(source)
+
+    if attachments:  # rare; their images are part of the text
+        return render()
+    return bounded_memo(_RENDERED, source, render)  # a class's pages share their released prose
+
+
+_RENDERED: dict[str, str] = {}

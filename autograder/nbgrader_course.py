@@ -183,11 +183,21 @@ def generate_feedback(root: Path, assignment: str, student: str, db_url: str | N
     dict
         nbgrader's result: ``success``, and ``error`` and ``log`` when there are any.
     """
-    import nbgrader
     from nbgrader.converters import GenerateFeedback
     from nbgrader.utils import capture_log, temp_attrs
 
     nb_api = api(root, db_url)
+    with temp_attrs(nb_api.coursedir, assignment_id=assignment, student_id=student):
+        nb_api.config.merge(_feedback_config())  # read by the converter's __init__, which keeps a configured template
+        app = GenerateFeedback(coursedir=nb_api.coursedir, parent=nb_api)
+        app.force = True
+        return capture_log(app)
+
+
+def _feedback_config() -> Config:
+    """The exporter settings of dyncourse's feedback pages (nbgrader's page where the template files are missing)."""
+    import nbgrader
+
     ours = Path(__file__).resolve().parent / "templates"
     c = Config()
     c.HTMLExporter.template_name = "feedback"
@@ -198,11 +208,55 @@ def generate_feedback(root: Path, assignment: str, student: str, db_url: str | N
         # the template loads no MathJax: its markdown filter writes formulas as MathML
         c.HTMLExporter.filters = {"markdown2html": "autograder.feedback_math.markdown2html"}
         c.GenerateFeedback.exporter_class = "autograder.feedback_exporter.FeedbackExporter"
-    with temp_attrs(nb_api.coursedir, assignment_id=assignment, student_id=student):
-        nb_api.config.merge(c)  # read by the converter's __init__, which keeps a configured template
-        app = GenerateFeedback(coursedir=nb_api.coursedir, parent=nb_api)
-        app.force = True
-        return capture_log(app)
+    return c
+
+
+def _bootstrap_css_folder() -> str:
+    """Where the feedback page's stylesheet is (as ``GenerateFeedback`` adds it to the exporter's template paths)."""
+    import nbgrader
+
+    return str(Path(nbgrader.__file__).resolve().parent / "server_extensions" / "formgrader" / "static"
+               / "node_modules" / "bootstrap" / "dist" / "css")
+
+
+def warm_feedback(notebooks) -> float:
+    """Render the released ``notebooks`` as feedback pages in this process, so that the pages made after it
+    (here or in processes forked from here) find the templates compiled and the shared cells rendered.
+
+    Only the instructor's release is rendered here: a student's text is rendered in a process with a
+    deadline (:func:`autograder.grading.feedback.write_feedback`).  A release that does not render is
+    left to the feedback processes, which report it.
+
+    Returns
+    -------
+    float
+        The seconds it took.
+    """
+    import time
+
+    import nbformat
+
+    t0 = time.monotonic()
+    c = _feedback_config()
+    if c.GenerateFeedback.get("exporter_class") is None:
+        return 0.0  # nbgrader's own page: nothing of ours to fill
+    from .feedback_exporter import FeedbackExporter
+
+    c.HTMLExporter.extra_template_paths = [_bootstrap_css_folder()]
+    exporter = FeedbackExporter(config=c)
+    for path in notebooks:
+        try:
+            nb = nbformat.read(str(path), as_version=4)
+            for cell in nb.cells:  # what nbgrader's GetGrades puts on a graded cell
+                meta = cell.metadata.get("nbgrader", {})
+                if "points" in meta:
+                    meta.update(score=0.0, comment=None)
+            resources = {"nbgrader": {"notebook": Path(path).stem, "score": 0.0, "max_score": 0.0,
+                                      "late_penalty": 0.0}}
+            exporter.from_notebook_node(nb, resources)
+        except Exception:  # noqa: BLE001 - only a head start: the pages themselves are made and checked later
+            pass
+    return time.monotonic() - t0
 
 
 def api(root: Path, db_url: str | None = None):

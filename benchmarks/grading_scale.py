@@ -1,7 +1,8 @@
 """Grading at scale: a class of N submissions (default 2,000) on one worker, two workers and a Dask cluster.
 
-Run as a script: ``python benchmarks/grading_scale.py [--students 2000] [--assignment 00-simulation]``.
-It makes the class from the shipped samples (``assignments/samples/*/ASSIGNMENT``), cycling through
+Run as a script: ``python benchmarks/grading_scale.py [--students 2000] [--assignment 00-simulation]``
+(``--configs two`` runs some of the three: ``one``, ``two``, ``dask``).  It makes the class from the
+shipped samples (``assignments/samples/*/ASSIGNMENT``), cycling through
 them with a variation per student (a comment naming the student in each solution cell, so that every
 submission's digest is its own and nothing is served from the ledger), and grades it three times from
 the same prepared output folder, sealed, without feedback:
@@ -127,8 +128,13 @@ def main(argv=None) -> int:
     parser.add_argument("--students", type=int, default=2000)
     parser.add_argument("--assignment", default="00-simulation")
     parser.add_argument("--feedback-sample", type=int, default=40, help="students whose feedback is timed")
+    parser.add_argument("--configs", default="one,two,dask",
+                        help="which of the three to run, comma-separated: one, two (local workers), dask")
     parser.add_argument("--keep", action="store_true")
     args = parser.parse_args(argv)
+    configs = {c.strip() for c in args.configs.split(",") if c.strip()}
+    if not configs or configs - {"one", "two", "dask"}:
+        parser.error("--configs takes one, two and dask")
     os.environ.setdefault("MPLBACKEND", "Agg")
 
     from autograder.grading import prepare_course
@@ -151,36 +157,46 @@ def main(argv=None) -> int:
             return out
 
         results = {}
-        results["1 local worker"] = grade(args.assignment, subs, fresh("out-1"), workers=1)
-        results["2 local workers"] = grade(args.assignment, subs, fresh("out-2"), workers=2)
-        from distributed import LocalCluster
+        if "one" in configs:
+            results["1 local worker"] = grade(args.assignment, subs, fresh("out-1"), workers=1)
+        if "two" in configs:
+            results["2 local workers"] = grade(args.assignment, subs, fresh("out-2"), workers=2)
+        if "dask" in configs:
+            from distributed import LocalCluster
 
-        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                          dashboard_address=None) as cluster:
-            results["LocalCluster, 2 processes"] = grade(args.assignment, subs, fresh("out-dask"),
-                                                         scheduler=cluster.scheduler_address, cluster=cluster)
-        out_fb = work / "out-2"
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                              dashboard_address=None) as cluster:
+                results["LocalCluster, 2 processes"] = grade(args.assignment, subs, fresh("out-dask"),
+                                                             scheduler=cluster.scheduler_address, cluster=cluster)
+        out_fb = next(work / name for name in ("out-2", "out-1", "out-dask") if (work / name).is_dir())
         sample = students[: args.feedback_sample]
         t0 = time.monotonic()
         write_feedback(out_fb, args.assignment, sample, f"sqlite:///{out_fb / 'gradebook.db'}", 2)
         feedback_per_minute = len(sample) / (time.monotonic() - t0) * 60
 
-        one = results["1 local worker"]["per_minute"]
+        one = results.get("1 local worker", {}).get("per_minute")
         print(f"\n  {'':<28}{'per minute':>11}{'efficiency':>12}{'grader MiB':>12}{'worker MiB':>12}"
               f"{'grader CPU/sub':>16}")
         for label, r in results.items():
             k = 1 if label.startswith("1 ") else 2
-            print(f"  {label:<28}{r['per_minute']:>11.1f}{r['per_minute'] / (k * one):>12.2f}"
+            efficiency = f"{r['per_minute'] / (k * one):>12.2f}" if one else f"{'(no 1)':>12}"
+            print(f"  {label:<28}{r['per_minute']:>11.1f}{efficiency}"
                   f"{r['grader_rss'] / 2**20:>12.0f}{r['worker_rss'] / 2**20:>12.0f}"
                   f"{r['grader_cpu_per_submission'] * 1000:>13.0f} ms")
         print(f"  feedback pages (2 local processes, {len(sample)} students): {feedback_per_minute:.1f} per minute")
+        if "2 local workers" not in results:
+            print("\n  (no projection: it is made from the two-local-worker run)")
+            print("\n" + json.dumps({**results, "feedback_per_minute": feedback_per_minute}))
+            return 0
 
         machine = results["2 local workers"]["per_minute"]  # one 2-core machine, local workers
-        cluster_eff = results["LocalCluster, 2 processes"]["per_minute"] / machine
+        cluster_eff = (results["LocalCluster, 2 processes"]["per_minute"] / machine
+                       if "LocalCluster, 2 processes" in results else 1.0)
         instructor_cpu = max(r["grader_cpu_per_submission"] for r in results.values())
         instructor_limit = 60.0 / instructor_cpu if instructor_cpu > 0 else float("inf")
         print(f"\n  projection for {COURSE_SUBMISSIONS:,} submissions (machines like this one, on Dask at the "
-              f"measured {cluster_eff:.2f} of a local run; the instructor's process records at most "
+              f"{'measured' if 'LocalCluster, 2 processes' in results else 'assumed (no cluster run)'} "
+              f"{cluster_eff:.2f} of a local run; the instructor's process records at most "
               f"{instructor_limit:.0f} per minute at {instructor_cpu * 1000:.0f} ms of its CPU each):")
         for n_machines in (1, 2, 4, 8, 16, 32, 64):
             rate = machine if n_machines == 1 else min(n_machines * machine * cluster_eff, instructor_limit)

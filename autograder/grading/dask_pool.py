@@ -193,23 +193,12 @@ _WARM: set[tuple[str, int]] = set()
 
 
 def _warm(assignment: str, seed: int) -> None:
-    """Compute the reference values once in this worker, so that every process forked here inherits them
-    (as :func:`~autograder.grading.pool.run_pool` does in the instructor's process)."""
+    """:func:`~autograder.grading.pool.warm_for_forks` once per assignment and seed in this worker."""
     if (assignment, seed) in _WARM:
         return
-    from .. import registry
-    from ..checks import reference_values
+    from .pool import warm_for_forks
 
-    for ex in registry.by_assignment(assignment):
-        try:
-            reference_values(ex, ex.make_cases(seed), seed)
-        except Exception:  # noqa: BLE001 - the graded submissions meet (and report) the same failure
-            pass
-    try:  # the feedback figure's modules, imported once here rather than in every forked process
-        import matplotlib.backends.backend_agg  # noqa: F401
-        import matplotlib.figure  # noqa: F401
-    except ImportError:
-        pass
+    warm_for_forks(assignment, seed)
     _WARM.add((assignment, seed))
 
 

@@ -67,8 +67,13 @@ def write_feedback(out: Path, assignment: str, students: list[str], db: str, wor
 
     import nbgrader.apps  # noqa: F401 - imported once here, inherited by every forked process
 
+    from ..nbgrader_course import warm_feedback
+
     out = Path(out)
-    n_notebooks = max(1, len(list((out / "release" / assignment).glob("*.ipynb"))))
+    released = sorted((out / "release" / assignment).glob("*.ipynb"))
+    n_notebooks = max(1, len(released))
+    if students:
+        warm_feedback(released)  # templates compiled and shared cells rendered once, for every forked page
     limit = seconds_per_notebook * n_notebooks
     ctx = multiprocessing.get_context("fork")
     queue, running, results = deque(students), {}, {}

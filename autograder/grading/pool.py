@@ -18,7 +18,7 @@ from .one_submission import grade_submission, result_row
 from .report import NOT_GRADED, InfrastructureError
 
 __all__ = ["WORKER_MEMORY_BYTES", "crashed_result", "die_with_parent", "failed_result", "not_graded_result",
-           "record_message", "run_pool"]
+           "record_message", "run_pool", "warm_for_forks"]
 
 
 WORKER_MEMORY_BYTES = 2 * 1024**3
@@ -92,6 +92,21 @@ def _worker(task: dict, conn, parent: int, close_fds) -> None:
         os._exit(_OOM_EXIT)
 
 
+def warm_for_forks(assignment: str, seed: int) -> None:
+    """Compute what every forked grading process would otherwise compute again: the reference values of
+    ``assignment``'s exercises for ``seed``, and the feedback figure's modules (run before forking)."""
+    for ex in registry.by_assignment(assignment):
+        try:
+            reference_values(ex, ex.make_cases(seed), seed)
+        except Exception:  # noqa: BLE001 - the graded submissions meet (and report) the same failure
+            pass
+    try:
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+    except ImportError:
+        pass
+
+
 def run_pool(tasks, workers, commit, assignment, notebooks, *, keep_from_workers=()) -> None:
     """Grade ``tasks`` in forked worker processes, ``workers`` at a time, one process per submission.
 
@@ -104,16 +119,7 @@ def run_pool(tasks, workers, commit, assignment, notebooks, *, keep_from_workers
     """
     if not tasks:
         return
-    for ex in registry.by_assignment(assignment):
-        try:  # reference values computed once here are inherited by every forked worker
-            reference_values(ex, ex.make_cases(tasks[0]["seed"]), tasks[0]["seed"])
-        except Exception:  # noqa: BLE001 - the workers meet (and report) the same failure
-            pass
-    try:  # the feedback figure's modules, imported once here rather than in every forked worker
-        import matplotlib.backends.backend_agg  # noqa: F401
-        import matplotlib.figure  # noqa: F401
-    except ImportError:
-        pass
+    warm_for_forks(assignment, tasks[0]["seed"])
     # One pre-loaded sandbox zygote for the run, started before the workers fork, so that they all use it.
     with zygote.for_run(Limits(**tasks[0].get("limits", {}))):
         _run_workers(tasks, workers, commit, notebooks, keep_from_workers)
