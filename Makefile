@@ -35,7 +35,7 @@ test: $(STAMP) $(STUDENT_STAMP)
 	bash scripts/ensure-hub.sh $(VENV) $(STUDENT_VENV)
 	bash scripts/ensure-postgres.sh
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -n 2  # the two cores: about 12 minutes instead of 20
+	$(BIN)/python -m pytest -n 2 --durations=25  # the two cores: about 18 minutes; the slowest tests listed at the end
 
 lab: $(STAMP) $(STUDENT_STAMP)
 	$(BIN)/dyncourse lab --student-env $(STUDENT_VENV)

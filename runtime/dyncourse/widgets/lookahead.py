@@ -370,13 +370,8 @@ class Lookahead(anywidget.AnyWidget):
             chunk = b""
         if chunk and len(self._buffer) + len(chunk) <= MAX_BYTES:
             self._buffer += chunk
-            while len(self._buffer) >= 4:
-                (size,) = struct.unpack("<I", self._buffer[:4])
-                if len(self._buffer) < 4 + size:
-                    break
-                record = bytes(self._buffer[4:4 + size])
-                del self._buffer[:4 + size]
-                self._publish(*pickle.loads(record))
+            for i, steps in _take_records(self._buffer):
+                self._publish(i, steps)
             return
         self._kill()  # end of the answers (or too many of them)
         self._schedule(0.0)  # whatever is still to do
@@ -473,14 +468,31 @@ class Lookahead(anywidget.AnyWidget):
         os.close(r)
         os.waitpid(pid, 0)
         steps: list[Step] = []
-        while data:
-            (size,) = struct.unpack("<I", data[:4])
-            answer = pickle.loads(bytes(data[4:4 + size]))[1]
+        for _, answer in _take_records(data):
             if isinstance(answer, str):
                 raise RuntimeError(f"look-ahead failed in the fork: {answer}")
             steps += answer
-            del data[:4 + size]
         return steps
+
+
+def _write_record(fd: int, record) -> None:
+    """Send one answer of a fork: its pickle, after its length (four bytes, little-endian)."""
+    _only_in_a_fork()
+    data = pickle.dumps(record, protocol=pickle.HIGHEST_PROTOCOL)
+    view = memoryview(struct.pack("<I", len(data)) + data)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def _take_records(buffer: bytearray):
+    """The whole records at the start of ``buffer`` (see :func:`_write_record`), removed from it as they are read."""
+    while len(buffer) >= 4:
+        (size,) = struct.unpack("<I", buffer[:4])
+        if len(buffer) < 4 + size:
+            return
+        record = pickle.loads(bytes(buffer[4:4 + size]))
+        del buffer[:4 + size]
+        yield record
 
 
 def attach(root: W.Widget, sliders: Sequence[W.Widget] | None = None, figures: Iterable = (),
@@ -620,11 +632,7 @@ def _run_fork(la: Lookahead, chains, fd: int) -> None:
                     answer = _walk(la, i, values)
                 except Exception as exc:  # reported, and the kernel goes on without this table
                     answer = f"{type(exc).__name__}: {exc}"
-                record = pickle.dumps((i, answer), protocol=pickle.HIGHEST_PROTOCOL)
-                os.write(fd, struct.pack("<I", len(record)))
-                view = memoryview(record)
-                while view:
-                    view = view[os.write(fd, view):]
+                _write_record(fd, (i, answer))
             finally:
                 os._exit(0)
         os.waitpid(pid, 0)
