@@ -29,6 +29,7 @@ import resource
 import shutil
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -36,8 +37,6 @@ import nbformat
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "benchmarks")]
-
-from grading_under_load import TreeSampler  # noqa: E402
 
 SAMPLES = ROOT / "assignments" / "samples"
 COURSE_SUBMISSIONS = 12_000
@@ -73,14 +72,41 @@ def _varied(data: bytes, student: str) -> bytes:
     return nbformat.writes(nb).encode("utf-8")
 
 
-class Sampler(TreeSampler):
-    """The memory sampler, which also keeps its own CPU time (to take off the grader's)."""
+class Sampler(threading.Thread):
+    """Peak resident memory of this process and of its direct children (the grading workers), sampled.
 
-    cpu = 0.0
+    Only resident sizes (``/proc/PID/statm``), a few reads per sample: the tree-wide PSS of
+    ``grading_under_load.py`` walks every process's page tables, and sampled five times a second it
+    took a fifth of a core from a class of thousands.  The thread's own CPU time is kept, to take off
+    the grader's.
+    """
+
+    def __init__(self, period: float = 0.2):
+        super().__init__(daemon=True)
+        import psutil
+
+        self.me = psutil.Process()
+        self.period = period
+        self.peak_self = self.peak_worker = 0
+        self.cpu = 0.0
+        self.done = threading.Event()
 
     def run(self):
+        import psutil
+
         try:
-            super().run()
+            while not self.done.is_set():
+                try:
+                    self.peak_self = max(self.peak_self, self.me.memory_info().rss)
+                    workers = self.me.children(recursive=False)
+                except psutil.Error:
+                    workers = []
+                for worker in workers:
+                    try:
+                        self.peak_worker = max(self.peak_worker, worker.memory_info().rss)
+                    except psutil.Error:
+                        pass
+                self.done.wait(self.period)
         finally:
             self.cpu = time.thread_time()
 
