@@ -199,24 +199,18 @@ def _feedback_config() -> Config:
     import nbgrader
 
     ours = Path(__file__).resolve().parent / "templates"
+    formgrader = Path(nbgrader.__file__).resolve().parent / "server_extensions" / "formgrader"
     c = Config()
     c.HTMLExporter.template_name = "feedback"
+    # the page's stylesheet, where GenerateFeedback also puts it (so an exporter made without it finds it)
+    c.HTMLExporter.extra_template_paths = [str(formgrader / "static" / "node_modules" / "bootstrap" / "dist" / "css")]
     if (ours / FEEDBACK_TEMPLATE / "index.html.j2").is_file():
         c.HTMLExporter.template_name = FEEDBACK_TEMPLATE
-        c.HTMLExporter.extra_template_basedirs = [
-            str(ours), str(Path(nbgrader.__file__).resolve().parent / "server_extensions" / "formgrader" / "templates")]
+        c.HTMLExporter.extra_template_basedirs = [str(ours), str(formgrader / "templates")]
         # the template loads no MathJax: its markdown filter writes formulas as MathML
         c.HTMLExporter.filters = {"markdown2html": "autograder.feedback_math.markdown2html"}
         c.GenerateFeedback.exporter_class = "autograder.feedback_exporter.FeedbackExporter"
     return c
-
-
-def _bootstrap_css_folder() -> str:
-    """Where the feedback page's stylesheet is (as ``GenerateFeedback`` adds it to the exporter's template paths)."""
-    import nbgrader
-
-    return str(Path(nbgrader.__file__).resolve().parent / "server_extensions" / "formgrader" / "static"
-               / "node_modules" / "bootstrap" / "dist" / "css")
 
 
 def warm_feedback(notebooks) -> float:
@@ -242,7 +236,6 @@ def warm_feedback(notebooks) -> float:
         return 0.0  # nbgrader's own page: nothing of ours to fill
     from .feedback_exporter import FeedbackExporter
 
-    c.HTMLExporter.extra_template_paths = [_bootstrap_css_folder()]
     exporter = FeedbackExporter(config=c)
     for path in notebooks:
         try:
